@@ -1,0 +1,174 @@
+"""Exact multivariate polynomials with Fraction coefficients.
+
+Variables are ground fluent names (strings such as ``"(angle l1 v)"``).
+A monomial is a sorted tuple of ``(variable, exponent)`` pairs; the empty tuple is the
+constant monomial. Instances are immutable and hashable, so they can key caches.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from fractions import Fraction
+from typing import Any
+
+Monomial = tuple[tuple[str, int], ...]
+
+
+def _mul_monomials(a: Monomial, b: Monomial) -> Monomial:
+    powers: dict[str, int] = dict(a)
+    for var, exp in b:
+        powers[var] = powers.get(var, 0) + exp
+    return tuple(sorted(powers.items()))
+
+
+class Poly:
+    """A polynomial ``sum(coefficient * monomial)`` kept in canonical form."""
+
+    __slots__ = ("terms", "_hash")
+
+    def __init__(self, terms: Mapping[Monomial, Fraction] | None = None) -> None:
+        clean = {m: Fraction(c) for m, c in (terms or {}).items() if c != 0}
+        self.terms: dict[Monomial, Fraction] = dict(sorted(clean.items()))
+        self._hash = hash(tuple(self.terms.items()))
+
+    # -- construction -------------------------------------------------------
+    @staticmethod
+    def const(value: Fraction | int) -> Poly:
+        return Poly({(): Fraction(value)})
+
+    @staticmethod
+    def var(name: str) -> Poly:
+        return Poly({((name, 1),): Fraction(1)})
+
+    # -- arithmetic ---------------------------------------------------------
+    def __add__(self, other: Poly | Fraction | int) -> Poly:
+        other = _lift(other)
+        terms = dict(self.terms)
+        for m, c in other.terms.items():
+            terms[m] = terms.get(m, Fraction(0)) + c
+        return Poly(terms)
+
+    __radd__ = __add__
+
+    def __neg__(self) -> Poly:
+        return Poly({m: -c for m, c in self.terms.items()})
+
+    def __sub__(self, other: Poly | Fraction | int) -> Poly:
+        return self + (-_lift(other))
+
+    def __rsub__(self, other: Poly | Fraction | int) -> Poly:
+        return _lift(other) - self
+
+    def __mul__(self, other: Poly | Fraction | int) -> Poly:
+        other = _lift(other)
+        terms: dict[Monomial, Fraction] = {}
+        for m1, c1 in self.terms.items():
+            for m2, c2 in other.terms.items():
+                m = _mul_monomials(m1, m2)
+                terms[m] = terms.get(m, Fraction(0)) + c1 * c2
+        return Poly(terms)
+
+    __rmul__ = __mul__
+
+    def __pow__(self, exponent: int) -> Poly:
+        result = Poly.const(1)
+        for _ in range(exponent):
+            result = result * self
+        return result
+
+    def divide_by_constant(self, value: Fraction) -> Poly:
+        return Poly({m: c / value for m, c in self.terms.items()})
+
+    # -- inspection ---------------------------------------------------------
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, (int, Fraction)):
+            other = Poly.const(other)
+        return isinstance(other, Poly) and self.terms == other.terms
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def is_constant(self) -> bool:
+        return all(m == () for m in self.terms)
+
+    def constant_value(self) -> Fraction:
+        """The constant term (the value when ``is_constant()``)."""
+        return self.terms.get((), Fraction(0))
+
+    def variables(self) -> frozenset[str]:
+        return frozenset(v for m in self.terms for v, _ in m)
+
+    def degree(self) -> int:
+        return max((sum(e for _, e in m) for m in self.terms), default=0)
+
+    def is_linear(self) -> bool:
+        return self.degree() <= 1
+
+    def linear_coefficients(self) -> dict[str, Fraction]:
+        """Coefficients of the degree-1 monomials (only meaningful when linear)."""
+        return {m[0][0]: c for m, c in self.terms.items() if len(m) == 1 and m[0][1] == 1}
+
+    # -- evaluation ---------------------------------------------------------
+    def evaluate(self, values: Mapping[str, Any] | Callable[[str], Any]) -> Any:
+        """Value under an assignment; works for Fraction and any numeric ring."""
+        lookup = values if callable(values) else values.__getitem__
+        total: Any = Fraction(0)
+        for m, c in self.terms.items():
+            term: Any = c
+            for var, exp in m:
+                term = term * lookup(var) ** exp
+            total = total + term
+        return total
+
+    def substitute(self, mapping: Mapping[str, Poly]) -> Poly:
+        """Replace variables by polynomials (variables absent from the map stay)."""
+        result = Poly()
+        for m, c in self.terms.items():
+            term = Poly.const(c)
+            for var, exp in m:
+                term = term * (mapping[var] if var in mapping else Poly.var(var)) ** exp
+            result = result + term
+        return result
+
+    def derivative(self, var: str) -> Poly:
+        terms: dict[Monomial, Fraction] = {}
+        for m, c in self.terms.items():
+            powers = dict(m)
+            if var not in powers:
+                continue
+            exp = powers[var]
+            if exp == 1:
+                del powers[var]
+            else:
+                powers[var] = exp - 1
+            key = tuple(sorted(powers.items()))
+            terms[key] = terms.get(key, Fraction(0)) + c * exp
+        return Poly(terms)
+
+    def __repr__(self) -> str:
+        return f"Poly({self})"
+
+    def __str__(self) -> str:
+        if not self.terms:
+            return "0"
+        parts = []
+        for m, c in self.terms.items():
+            factors = [v if e == 1 else f"{v}^{e}" for v, e in m]
+            if not factors:
+                parts.append(str(c))
+            elif c == 1:
+                parts.append("*".join(factors))
+            else:
+                parts.append("*".join([str(c), *factors]))
+        return " + ".join(parts)
+
+
+def _lift(value: Poly | Fraction | int) -> Poly:
+    return value if isinstance(value, Poly) else Poly.const(value)
+
+
+def poly_sum(items: Iterable[Poly]) -> Poly:
+    total = Poly()
+    for item in items:
+        total = total + item
+    return total
