@@ -1,0 +1,236 @@
+"""Grounding: lifted syntax into the ground IR, folding static predicates and functions."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from fractions import Fraction
+from itertools import product
+
+from . import ir
+from . import syntax as S
+from .errors import InputError, UnsupportedFeature
+from .poly import Poly
+from .read_common import supertypes
+from .simplify import conj, disj, negate
+
+Binding = dict[str, str]
+
+
+class _Undefined(Exception):
+    """A static function without an initial value was read."""
+
+
+def ground_name(name: str, args: tuple[str, ...]) -> str:
+    return "(" + " ".join((name, *args)) + ")"
+
+
+class Grounder:
+    def __init__(self, domain: S.Domain, problem: S.Problem) -> None:
+        self.domain, self.problem = domain, problem
+        self.dynamic_preds, self.dynamic_funcs = _changed_names(domain.operators)
+        self.objects = {**domain.constants, **problem.objects}
+        self.facts = {ground_name(f.name, f.args) for f in problem.init_facts}
+        self.values = {
+            ground_name(v.fluent.name, v.fluent.args): v.value for v in problem.init_values
+        }
+
+    # -- objects and bindings -------------------------------------------------
+    def objects_of(self, types: tuple[str, ...]) -> list[str]:
+        wanted = set(types)
+        return sorted(
+            o
+            for o, ts in self.objects.items()
+            if "object" in wanted or any(supertypes(self.domain, t) & wanted for t in ts)
+        )
+
+    def bindings(self, params: tuple[S.Param, ...], pre: S.Formula) -> Iterator[Binding]:
+        """All bindings, pruned early by the static atoms of the precondition."""
+        checks = _static_conjuncts(pre, self.dynamic_preds)
+        domains = [self.objects_of(p.types) for p in params]
+        yield from self._extend({}, params, domains, checks)
+
+    def _extend(self, binding: Binding, params, domains, checks) -> Iterator[Binding]:
+        if len(binding) == len(params):
+            yield dict(binding)
+            return
+        param = params[len(binding)]
+        for obj in domains[len(binding)]:
+            binding[param.name] = obj
+            if all(self._static_ok(c, binding) for c in checks):
+                yield from self._extend(binding, params, domains, checks)
+            del binding[param.name]
+
+    def _static_ok(self, atom: S.PredRef, binding: Binding) -> bool:
+        if any(a.startswith("?") and a not in binding for a in atom.args):
+            return True
+        return ground_name(atom.name, tuple(binding.get(a, a) for a in atom.args)) in self.facts
+
+    # -- formulas -------------------------------------------------------------
+    def condition(self, f: S.Formula, b: Binding) -> ir.Condition:
+        if isinstance(f, S.Constant):
+            return ir.Truth(f.value)
+        if isinstance(f, S.PredRef):
+            name = ground_name(f.name, tuple(b.get(a, a) for a in f.args))
+            if f.name in self.dynamic_preds:
+                return ir.Atom(name)
+            return ir.Truth(name in self.facts)
+        if isinstance(f, S.Equality):
+            return ir.Truth(b.get(f.left, f.left) == b.get(f.right, f.right))
+        if isinstance(f, S.Comparison):
+            return self._comparison(f, b)
+        if isinstance(f, S.Quantified):
+            parts = [
+                self.condition(f.body, {**b, **dict(zip([p.name for p in f.params], objs))})
+                for objs in product(*(self.objects_of(p.types) for p in f.params))
+            ]
+            return conj(parts) if f.quantifier == "forall" else disj(parts)
+        return self._connective(f, b)
+
+    def _connective(self, f: S.Connective, b: Binding) -> ir.Condition:
+        parts = [self.condition(a, b) for a in f.args]
+        if f.op == "and":
+            return conj(parts)
+        if f.op == "or":
+            return disj(parts)
+        if f.op == "not":
+            return negate(parts[0])
+        return disj([negate(parts[0]), parts[1]])
+
+    def _comparison(self, f: S.Comparison, b: Binding) -> ir.Condition:
+        try:
+            expr = self.num(f.left, b) - self.num(f.right, b)
+        except _Undefined:
+            return ir.FALSE  # a comparison on an undefined value is false
+        if expr.is_constant():
+            return ir.Truth(_compare(f.op, expr.constant_value()))
+        return ir.Compare(f.op, expr)
+
+    def num(self, e: S.NumExpr, b: Binding) -> Poly:
+        if isinstance(e, S.Num):
+            return Poly.const(e.value)
+        if isinstance(e, S.FluentRef):
+            name = ground_name(e.name, tuple(b.get(a, a) for a in e.args))
+            if e.name in self.dynamic_funcs:
+                return Poly.var(name)
+            if name not in self.values:
+                raise _Undefined(name)
+            return Poly.const(self.values[name])
+        if isinstance(e, S.Neg):
+            return -self.num(e.arg, b)
+        if isinstance(e, S.BinOp):
+            return self._binop(e, b)
+        raise InputError("'#t' outside a continuous effect")
+
+    def _binop(self, e: S.BinOp, b: Binding) -> Poly:
+        args = [self.num(a, b) for a in e.args]
+        result = args[0]
+        for arg in args[1:]:
+            if e.op == "+":
+                result = result + arg
+            elif e.op == "-":
+                result = result - arg
+            elif e.op == "*":
+                result = result * arg
+            elif not arg.is_constant():
+                raise UnsupportedFeature(
+                    "unsupported PDDL+ feature: division by a non-constant expression",
+                    e.pos,
+                    found=f"(/ ... {arg})",
+                )
+            elif arg.constant_value() == 0:
+                raise InputError("division by zero", e.pos, found=f"(/ ... {arg})")
+            else:
+                result = result.divide_by_constant(arg.constant_value())
+        return result
+
+    # -- effects --------------------------------------------------------------
+    def effects(self, items: tuple[S.EffectItem, ...], b: Binding, rates: list) -> list:
+        out: list[ir.Effect] = []
+        for item in items:
+            if isinstance(item, S.Literal_):
+                out.append(
+                    ir.BoolEffect(
+                        ground_name(item.atom.name, tuple(b.get(a, a) for a in item.atom.args)),
+                        item.positive,
+                    )
+                )
+            elif isinstance(item, S.Assignment):
+                out.append(
+                    ir.NumericEffect(
+                        self._fluent(item.fluent, b), item.op, self._defined(item.expr, b)
+                    )
+                )
+            elif isinstance(item, S.ContinuousEffect):
+                rate = self._defined(item.rate, b) * item.sign
+                rates.append(ir.RateTerm(self._fluent(item.fluent, b), rate))
+            elif isinstance(item, S.When):
+                out.extend(self._when(item, b, rates))
+            else:
+                for objs in product(*(self.objects_of(p.types) for p in item.params)):
+                    inner = {**b, **dict(zip([p.name for p in item.params], objs))}
+                    out.extend(self.effects(item.effects, inner, rates))
+        return out
+
+    def _when(self, item: S.When, b: Binding, rates: list) -> list:
+        cond = self.condition(item.condition, b)
+        if cond == ir.FALSE:
+            return []
+        inner_rates: list = []
+        effects = self.effects(item.effects, b, inner_rates)
+        if inner_rates:
+            raise UnsupportedFeature("unsupported PDDL+ feature: continuous effect inside 'when'")
+        return effects if cond == ir.TRUE else [ir.ConditionalEffect(cond, tuple(effects))]
+
+    def _fluent(self, ref: S.FluentRef, b: Binding) -> str:
+        return ground_name(ref.name, tuple(b.get(a, a) for a in ref.args))
+
+    def _defined(self, e: S.NumExpr, b: Binding) -> Poly:
+        try:
+            return self.num(e, b)
+        except _Undefined as exc:
+            raise InputError(
+                f"function {exc.args[0]} has no initial value",
+                e_pos(e),
+                expected="(= (f ...) v) in :init",
+            ) from None
+
+
+def e_pos(e: S.NumExpr):
+    return getattr(e, "pos", None)
+
+
+def _compare(op: str, value: Fraction) -> bool:
+    return {
+        "<": value < 0,
+        "<=": value <= 0,
+        "=": value == 0,
+        ">=": value >= 0,
+        ">": value > 0,
+        "!=": value != 0,
+    }[op]
+
+
+def _static_conjuncts(pre: S.Formula, dynamic: set[str]) -> list[S.PredRef]:
+    if isinstance(pre, S.PredRef):
+        return [] if pre.name in dynamic else [pre]
+    if isinstance(pre, S.Connective) and pre.op == "and":
+        return [c for a in pre.args for c in _static_conjuncts(a, dynamic)]
+    return []
+
+
+def _changed_names(operators: list[S.Operator]) -> tuple[set[str], set[str]]:
+    preds: set[str] = set()
+    funcs: set[str] = set()
+
+    def visit(items: tuple[S.EffectItem, ...]) -> None:
+        for item in items:
+            if isinstance(item, S.Literal_):
+                preds.add(item.atom.name)
+            elif isinstance(item, (S.Assignment, S.ContinuousEffect)):
+                funcs.add(item.fluent.name)
+            else:
+                visit(item.effects)
+
+    for op in operators:
+        visit(op.effects)
+    return preds, funcs

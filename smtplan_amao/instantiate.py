@@ -1,0 +1,94 @@
+"""Pass: ground every operator and assemble the ground :class:`ir.Task`."""
+
+from __future__ import annotations
+
+from . import ir
+from . import syntax as S
+from .ground import Grounder, ground_name
+
+
+def instantiate(domain: S.Domain, problem: S.Problem) -> ir.Task:
+    g = Grounder(domain, problem)
+    actions, processes, events = [], [], []
+    for op in domain.operators:
+        for binding in g.bindings(op.params, op.precondition):
+            pre = g.condition(op.precondition, binding)
+            if pre == ir.FALSE:
+                continue  # static part false: never applicable
+            rates: list[ir.RateTerm] = []
+            effects = tuple(g.effects(op.effects, binding, rates))
+            name = ground_name(op.name, tuple(binding[p.name] for p in op.params))
+            if op.kind == "process":
+                processes.append(ir.GroundProcess(name, pre, tuple(rates), effects))
+            elif op.kind == "event":
+                events.append(ir.GroundEvent(name, pre, effects))
+            else:
+                actions.append(ir.GroundAction(name, pre, effects))
+    goal = g.condition(problem.goal, {})
+    atoms, fluents = _mentioned(actions + processes + events, goal)
+    atoms |= {f for f in g.facts if _head(f) in g.dynamic_preds}
+    fluents |= {f for f in g.values if _head(f) in g.dynamic_funcs}
+    return ir.Task(
+        domain_name=domain.name,
+        problem_name=problem.name,
+        requirements=tuple(sorted(set(domain.requirements) | set(problem.requirements))),
+        atoms=tuple(sorted(atoms)),
+        fluents=tuple(sorted(fluents)),
+        init_true=frozenset(f for f in g.facts if _head(f) in g.dynamic_preds),
+        init_values={f: v for f, v in sorted(g.values.items()) if _head(f) in g.dynamic_funcs},
+        actions=tuple(actions),
+        processes=tuple(processes),
+        events=tuple(events),
+        goal=goal,
+        metric=_metric(g, problem),
+        static_true=frozenset(f for f in g.facts if _head(f) not in g.dynamic_preds),
+        static_values={f: v for f, v in g.values.items() if _head(f) not in g.dynamic_funcs},
+    )
+
+
+def _head(name: str) -> str:
+    return name[1:-1].split(" ", 1)[0]
+
+
+def _metric(g: Grounder, problem: S.Problem) -> ir.Metric | None:
+    if problem.metric is None:
+        return None
+    direction, expr, text = problem.metric
+    return ir.Metric(direction, None if expr is None else g.num(expr, {}), text)
+
+
+def _mentioned(ops, goal: ir.Condition) -> tuple[set[str], set[str]]:
+    atoms: set[str] = set()
+    fluents: set[str] = set()
+
+    def cond(c: ir.Condition) -> None:
+        if isinstance(c, ir.Atom):
+            atoms.add(c.name)
+        elif isinstance(c, ir.Compare):
+            fluents.update(c.expr.variables())
+        elif isinstance(c, ir.Not):
+            cond(c.item)
+        elif isinstance(c, (ir.And, ir.Or)):
+            for item in c.items:
+                cond(item)
+
+    def effect(e: ir.Effect) -> None:
+        if isinstance(e, ir.BoolEffect):
+            atoms.add(e.atom)
+        elif isinstance(e, ir.NumericEffect):
+            fluents.add(e.fluent)
+            fluents.update(e.expr.variables())
+        else:
+            cond(e.condition)
+            for inner in e.effects:
+                effect(inner)
+
+    for op in ops:
+        cond(op.precondition)
+        for e in op.effects:
+            effect(e)
+        for r in getattr(op, "rates", ()):
+            fluents.add(r.fluent)
+            fluents.update(r.rate.variables())
+    cond(goal)
+    return atoms, fluents

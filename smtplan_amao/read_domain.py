@@ -1,0 +1,164 @@
+"""Domain reader: ``(define (domain NAME) ...)`` into :class:`syntax.Domain`."""
+
+from __future__ import annotations
+
+from . import syntax as S
+from .read_common import (
+    Context,
+    check_declared_types,
+    expect_atom,
+    expect_list,
+    expect_name,
+    head_of,
+    read_typed_list,
+)
+from .read_formula import Scope, read_condition, read_effects
+from .sexp import SList, read_single
+
+SECTIONS = (
+    ":requirements",
+    ":types",
+    ":constants",
+    ":predicates",
+    ":functions",
+    ":action",
+    ":process",
+    ":event",
+    ":durative-action",
+    ":derived",
+    ":constraints",
+)
+
+
+def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
+    root = read_single(text, filename, "domain")
+    ctx = Context(("domain",))
+    name = _read_header(root, ctx, "domain")
+    domain = S.Domain(name=name, filename=filename)
+    ctx = Context((f"domain {name}",), ctx.warnings)
+    saw_requirements = False
+    for section in root.items[2:]:
+        lst = expect_list(section, ctx, "a domain section such as '(:predicates ...)'")
+        key = head_of(lst)
+        if key not in SECTIONS:
+            raise ctx.error(
+                "unknown domain section",
+                lst.items[0] if lst.items else lst,
+                expected="one of " + ", ".join(SECTIONS),
+            )
+        saw_requirements |= key == ":requirements"
+        _read_section(domain, key, lst, ctx)
+    if not saw_requirements:
+        ctx.warn("domain has no :requirements section; reading it as PDDL+", root.pos)
+    return domain, ctx
+
+
+def _read_header(root: SList, ctx: Context, kind: str) -> str:
+    if head_of(root) != "define":
+        raise ctx.error(
+            f"a {kind} must start with 'define'",
+            root.items[0] if root.items else root,
+            expected="'define'",
+        )
+    if len(root.items) < 2:
+        raise ctx.error(f"missing ({kind} NAME)", root, expected=f"({kind} NAME)")
+    header = expect_list(root.items[1], ctx, f"({kind} NAME)")
+    if head_of(header) != kind or len(header.items) != 2:
+        raise ctx.error(f"expected ({kind} NAME)", header, expected=f"({kind} NAME)")
+    return expect_name(header.items[1], ctx, f"a {kind} name").text
+
+
+def _read_section(domain: S.Domain, key: str, lst: SList, ctx: Context) -> None:
+    body = lst.items[1:]
+    if key == ":requirements":
+        domain.requirements = tuple(
+            expect_atom(r, ctx, "a requirement such as :typing").text for r in body
+        )
+    elif key == ":types":
+        _read_types(domain, lst, ctx.enter("types"))
+    elif key == ":constants":
+        params = read_typed_list(body, ctx.enter("constants"), variables=False)
+        check_declared_types(domain, params, ctx.enter("constants"))
+        domain.constants.update({p.name: p.types for p in params})
+    elif key in (":predicates", ":functions"):
+        _read_signatures(domain, key, lst, ctx.enter(key[1:]))
+    elif key in (":action", ":process", ":event"):
+        domain.operators.append(_read_operator(domain, key[1:], lst, ctx))
+    else:
+        raise ctx.unsupported(f"{key} section", lst)
+
+
+def _read_types(domain: S.Domain, lst: SList, ctx: Context) -> None:
+    params = read_typed_list(lst.items[1:], ctx, variables=False)
+    for p in params:
+        parents = tuple(t for t in p.types if t != p.name)
+        domain.types[p.name] = tuple(sorted(set(domain.types.get(p.name, ()) + parents)))
+    for p in params:
+        for parent in p.types:
+            if parent != "object" and parent not in domain.types:
+                domain.types[parent] = ("object",)
+
+
+def _read_signatures(domain: S.Domain, key: str, lst: SList, ctx: Context) -> None:
+    items = list(lst.items[1:])
+    target = domain.predicates if key == ":predicates" else domain.functions
+    i = 0
+    while i < len(items):
+        decl = expect_list(items[i], ctx, "a declaration such as '(p ?x - t)'")
+        name = expect_name(decl.items[0] if decl.items else decl, ctx, "a name").text
+        params = read_typed_list(decl.items[1:], ctx.enter(name), variables=True)
+        check_declared_types(domain, params, ctx.enter(name))
+        target[name] = S.Signature(name, tuple(params), decl.pos)
+        i += 1
+        # function declarations may carry a result type: (f ?x) - number
+        if key == ":functions" and i < len(items) and getattr(items[i], "text", "") == "-":
+            result = (
+                expect_atom(items[i + 1], ctx, "a function type such as 'number'")
+                if i + 1 < len(items)
+                else None
+            )
+            if result is None or result.text != "number":
+                raise ctx.unsupported("non-numeric function type", items[i])
+            i += 2
+        elif key == ":functions" and i < len(items) and getattr(items[i], "text", "") == "-number":
+            i += 1
+
+
+def _read_operator(domain: S.Domain, kind: str, lst: SList, ctx: Context) -> S.Operator:
+    if len(lst.items) < 2:
+        raise ctx.error(f"{kind} without a name", lst, expected=f"(:{kind} NAME ...)")
+    name = expect_name(lst.items[1], ctx, f"an {kind} name").text
+    octx = ctx.enter(f"{kind} {name}")
+    fields = _keyword_fields(lst, octx, (":parameters", ":precondition", ":effect"))
+    params = (
+        read_typed_list(
+            expect_list(fields[":parameters"], octx, "a parameter list").items,
+            octx.enter("parameters"),
+            True,
+        )
+        if ":parameters" in fields
+        else []
+    )
+    scope = Scope(domain, {**domain.constants}).with_params(params, octx)
+    pre = S.Constant(True)
+    if ":precondition" in fields:
+        pre = read_condition(fields[":precondition"], octx.enter("precondition"), scope)
+    effects = ()
+    if ":effect" in fields:
+        effects = read_effects(fields[":effect"], octx.enter("effect"), scope, kind)
+    return S.Operator(kind, name, tuple(params), pre, effects, lst.pos)
+
+
+def _keyword_fields(lst: SList, ctx: Context, allowed: tuple[str, ...]) -> dict:
+    fields = {}
+    items = lst.items[2:]
+    for i in range(0, len(items), 2):
+        key = expect_atom(items[i], ctx, "a keyword such as :parameters")
+        if key.text not in allowed:
+            raise ctx.error("unknown keyword", key, expected=" or ".join(allowed))
+        if i + 1 >= len(items):
+            raise ctx.error(
+                f"missing value after {key.raw}", key, expected="a list", found="end of list"
+            )
+        fields[key.text] = items[i + 1]
+    return fields

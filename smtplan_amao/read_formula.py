@@ -1,0 +1,278 @@
+"""Readers for conditions, numeric expressions and effects, with reference checks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from . import syntax as S
+from .read_common import (
+    Context,
+    check_declared_types,
+    expect_atom,
+    expect_list,
+    head_of,
+    read_typed_list,
+    types_compatible,
+)
+from .sexp import SAtom, SExpr, SList
+
+COMPARISONS = ("<", "<=", "=", ">=", ">")
+ARITHMETIC = ("+", "-", "*", "/")
+NUMERIC_EFFECTS = ("assign", "increase", "decrease", "scale-up", "scale-down")
+
+
+@dataclass(frozen=True)
+class Scope:
+    """What names mean here: the domain plus the typed terms (variables, objects)."""
+
+    domain: S.Domain
+    terms: dict[str, tuple[str, ...]]
+
+    def with_params(self, params: list[S.Param], ctx: Context) -> Scope:
+        check_declared_types(self.domain, params, ctx)
+        return Scope(self.domain, {**self.terms, **{p.name: p.types for p in params}})
+
+
+def parse_number(text: str) -> Fraction | None:
+    try:
+        return Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        return None
+
+
+def read_term(node: SExpr, ctx: Context, scope: Scope) -> tuple[str, tuple[str, ...]]:
+    atom = expect_atom(node, ctx, "a variable or an object name")
+    if atom.text not in scope.terms:
+        kind = "variable" if atom.text.startswith("?") else "object or constant"
+        raise ctx.error(
+            f"undeclared {kind} '{atom.raw}'", atom, expected="a parameter, a constant or an object"
+        )
+    return atom.text, scope.terms[atom.text]
+
+
+def read_args(node: SList, sig: S.Signature, ctx: Context, scope: Scope) -> tuple[str, ...]:
+    args = node.items[1:]
+    if len(args) != len(sig.params):
+        raise ctx.error(
+            f"wrong number of arguments for '{sig.name}'",
+            node,
+            expected=f"{len(sig.params)} argument(s)",
+            found=f"{len(args)}",
+        )
+    names = []
+    for arg_node, param in zip(args, sig.params):
+        name, types = read_term(arg_node, ctx, scope)
+        if not types_compatible(scope.domain, types, param.types):
+            raise ctx.error(
+                f"type mismatch for argument {param.name} of '{sig.name}'",
+                arg_node,
+                expected=f"type {' or '.join(param.types)}",
+                found=f"'{name}' of type {' or '.join(types)}",
+            )
+        names.append(name)
+    return tuple(names)
+
+
+def read_condition(node: SExpr, ctx: Context, scope: Scope) -> S.Formula:
+    lst = expect_list(node, ctx, "a condition such as '(and ...)' or '(p ?x)'")
+    head = head_of(lst)
+    if head is None:
+        if not lst.items:
+            return S.Constant(True)
+        raise ctx.error("expected a condition", lst, expected="'(and ...)' or '(p ?x)'")
+    if head in ("and", "or", "not", "imply"):
+        args = tuple(read_condition(a, ctx, scope) for a in lst.items[1:])
+        if (head == "not" and len(args) != 1) or (head == "imply" and len(args) != 2):
+            raise ctx.error(
+                f"wrong number of operands for '{head}'",
+                lst,
+                expected="1" if head == "not" else "2",
+                found=str(len(args)),
+            )
+        return S.Connective(head, args)
+    if head in ("forall", "exists"):
+        return _read_quantified(lst, ctx, scope)
+    if head in COMPARISONS:
+        return _read_comparison(lst, ctx, scope)
+    if head in scope.domain.predicates:
+        sig = scope.domain.predicates[head]
+        return S.PredRef(head, read_args(lst, sig, ctx, scope), lst.pos)
+    if head in ("at", "over"):
+        raise ctx.unsupported("timed conditions (durative actions)", lst)
+    raise ctx.error(
+        f"undeclared predicate '{lst.items[0].raw}'",
+        lst.items[0],
+        expected="a predicate declared in :predicates or a connective",
+    )
+
+
+def _read_quantified(lst: SList, ctx: Context, scope: Scope) -> S.Formula:
+    if len(lst.items) != 3:
+        raise ctx.error(f"malformed '{head_of(lst)}'", lst, expected="(forall (?x - t) condition)")
+    params = read_typed_list(expect_list(lst.items[1], ctx, "a parameter list").items, ctx, True)
+    inner = scope.with_params(params, ctx)
+    return S.Quantified(head_of(lst), tuple(params), read_condition(lst.items[2], ctx, inner))
+
+
+def _read_comparison(lst: SList, ctx: Context, scope: Scope) -> S.Formula:
+    if len(lst.items) != 3:
+        raise ctx.error(
+            f"wrong number of operands for '{lst.items[0].raw}'",
+            lst,
+            expected="2",
+            found=str(len(lst.items) - 1),
+        )
+    left, right = lst.items[1], lst.items[2]
+    if head_of(lst) == "=" and _is_term(left, scope) and _is_term(right, scope):
+        return S.Equality(read_term(left, ctx, scope)[0], read_term(right, ctx, scope)[0])
+    return S.Comparison(
+        head_of(lst), read_num(left, ctx, scope), read_num(right, ctx, scope), lst.pos
+    )
+
+
+def _is_term(node: SExpr, scope: Scope) -> bool:
+    return isinstance(node, SAtom) and node.text in scope.terms
+
+
+def read_num(node: SExpr, ctx: Context, scope: Scope, allow_time: bool = False) -> S.NumExpr:
+    if isinstance(node, SAtom):
+        return _read_num_atom(node, ctx, scope, allow_time)
+    head = head_of(node)
+    if head in ARITHMETIC:
+        args = tuple(read_num(a, ctx, scope, allow_time) for a in node.items[1:])
+        if head == "-" and len(args) == 1:
+            return S.Neg(args[0])
+        if len(args) < 2:
+            raise ctx.error(
+                f"too few operands for '{head}'", node, expected="2 or more", found=str(len(args))
+            )
+        return S.BinOp(head, args, node.pos)
+    if head in scope.domain.functions:
+        sig = scope.domain.functions[head]
+        return S.FluentRef(head, read_args(node, sig, ctx, scope), node.pos)
+    found = node.items[0] if node.items else node
+    raise ctx.error(
+        "expected a numeric expression", found, expected="a number, a function term or (+ - * /)"
+    )
+
+
+def _read_num_atom(node: SAtom, ctx: Context, scope: Scope, allow_time: bool) -> S.NumExpr:
+    if node.text == "#t":
+        if not allow_time:
+            raise ctx.error(
+                "'#t' outside a continuous effect",
+                node,
+                expected="#t only in a process's increase/decrease",
+            )
+        return S.TimeRef(node.pos)
+    value = parse_number(node.text)
+    if value is not None:
+        return S.Num(value)
+    sig = scope.domain.functions.get(node.text)
+    if sig is not None and not sig.params:
+        ctx.warn(f"0-ary function '{node.raw}' written without parentheses", node.pos)
+        return S.FluentRef(node.text, (), node.pos)
+    raise ctx.error(
+        "expected a numeric expression", node, expected="a number, a function term or (+ - * /)"
+    )
+
+
+def read_effects(node: SExpr, ctx: Context, scope: Scope, kind: str) -> tuple[S.EffectItem, ...]:
+    lst = expect_list(node, ctx, "an effect such as '(and ...)'")
+    head = head_of(lst)
+    if head == "and":
+        return tuple(e for item in lst.items[1:] for e in read_effects(item, ctx, scope, kind))
+    if not lst.items:
+        return ()
+    return (_read_effect(lst, ctx, scope, kind),)
+
+
+def _read_effect(lst: SList, ctx: Context, scope: Scope, kind: str) -> S.EffectItem:
+    head = head_of(lst)
+    if head == "not":
+        if len(lst.items) != 2:
+            raise ctx.error("malformed delete effect", lst, expected="(not (p ?x))")
+        atom = read_condition(lst.items[1], ctx, scope)
+        if not isinstance(atom, S.PredRef):
+            raise ctx.error("expected an atom to delete", lst.items[1], expected="(p ?x)")
+        return S.Literal_(atom, False)
+    if head in NUMERIC_EFFECTS:
+        return _read_numeric_effect(lst, ctx, scope, kind)
+    if head == "when":
+        if len(lst.items) != 3:
+            raise ctx.error("malformed 'when'", lst, expected="(when condition effect)")
+        return S.When(
+            read_condition(lst.items[1], ctx, scope), read_effects(lst.items[2], ctx, scope, kind)
+        )
+    if head == "forall":
+        if len(lst.items) != 3:
+            raise ctx.error("malformed 'forall'", lst, expected="(forall (?x - t) effect)")
+        params = read_typed_list(
+            expect_list(lst.items[1], ctx, "a parameter list").items, ctx, True
+        )
+        inner = scope.with_params(params, ctx)
+        return S.ForallEffect(tuple(params), read_effects(lst.items[2], ctx, inner, kind))
+    if head in scope.domain.predicates:
+        return S.Literal_(
+            S.PredRef(head, read_args(lst, scope.domain.predicates[head], ctx, scope), lst.pos),
+            True,
+        )
+    if head in ("at", "over"):
+        raise ctx.unsupported("timed effects (durative actions)", lst)
+    raise ctx.error(
+        "expected an effect",
+        lst,
+        expected="(p ...), (not (p ...)), (assign|increase|decrease|scale-up|"
+        "scale-down f e), (when c e) or (forall (?x) e)",
+    )
+
+
+def _read_numeric_effect(lst: SList, ctx: Context, scope: Scope, kind: str) -> S.EffectItem:
+    head = head_of(lst)
+    if len(lst.items) != 3:
+        raise ctx.error(f"malformed '{head}'", lst, expected=f"({head} (f ...) expression)")
+    fluent = read_num(lst.items[1], ctx, scope)
+    if not isinstance(fluent, S.FluentRef):
+        raise ctx.error(
+            f"'{head}' needs a function term to change", lst.items[1], expected="(f ...)"
+        )
+    continuous = kind == "process" and head in ("increase", "decrease")
+    expr = read_num(lst.items[2], ctx, scope, allow_time=continuous)
+    if not continuous:
+        if kind == "process":
+            raise ctx.error(
+                f"discrete '{head}' in a process",
+                lst,
+                expected="(increase f (* #t e)) or (decrease f (* #t e))",
+            )
+        return S.Assignment(head, fluent, expr, lst.pos)
+    rate = _split_time_factor(expr)
+    if rate is None:
+        raise ctx.error(
+            "continuous effect without a '#t' factor",
+            lst.items[2],
+            expected="(* #t e), (* e #t) or #t",
+        )
+    return S.ContinuousEffect(fluent, rate, 1 if head == "increase" else -1, lst.pos)
+
+
+def _split_time_factor(expr: S.NumExpr) -> S.NumExpr | None:
+    """``e`` from ``(* #t e)``, ``(* e #t)`` or ``#t``; None if #t is not a factor."""
+    if isinstance(expr, S.TimeRef):
+        return S.Num(Fraction(1))
+    if not (isinstance(expr, S.BinOp) and expr.op == "*"):
+        return None
+    times = [a for a in expr.args if isinstance(a, S.TimeRef)]
+    rest = tuple(a for a in expr.args if not isinstance(a, S.TimeRef))
+    if len(times) != 1 or any(_mentions_time(a) for a in rest):
+        return None
+    return rest[0] if len(rest) == 1 else S.BinOp("*", rest, expr.pos)
+
+
+def _mentions_time(expr: S.NumExpr) -> bool:
+    if isinstance(expr, S.TimeRef):
+        return True
+    if isinstance(expr, S.BinOp):
+        return any(_mentions_time(a) for a in expr.args)
+    return isinstance(expr, S.Neg) and _mentions_time(expr.arg)

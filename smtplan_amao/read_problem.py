@@ -1,0 +1,137 @@
+"""Problem reader: ``(define (problem NAME) (:domain D) ...)`` into :class:`syntax.Problem`."""
+
+from __future__ import annotations
+
+from . import syntax as S
+from .read_common import (
+    Context,
+    check_declared_types,
+    expect_atom,
+    expect_list,
+    expect_name,
+    head_of,
+    read_typed_list,
+)
+from .read_domain import _read_header
+from .read_formula import Scope, parse_number, read_args, read_condition, read_num
+from .sexp import SList, read_single
+
+SECTIONS = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric", ":constraints")
+
+
+def read_problem(text: str, filename: str, domain: S.Domain, ctx: Context) -> S.Problem:
+    root = read_single(text, filename, "problem")
+    name = _read_header(root, Context(("problem",), ctx.warnings), "problem")
+    pctx = Context((f"problem {name}",), ctx.warnings)
+    problem = S.Problem(name=name, domain_name="", filename=filename)
+    sections = {}
+    for section in root.items[2:]:
+        lst = expect_list(section, pctx, "a problem section such as '(:init ...)'")
+        key = head_of(lst)
+        if key not in SECTIONS:
+            raise pctx.error(
+                "unknown problem section",
+                lst.items[0] if lst.items else lst,
+                expected="one of " + ", ".join(SECTIONS),
+            )
+        if key == ":constraints":
+            raise pctx.unsupported("problem :constraints", lst)
+        sections[key] = lst
+    _read_domain_ref(problem, sections, domain, pctx)
+    if ":requirements" in sections:
+        problem.requirements = tuple(
+            expect_atom(r, pctx, "a requirement").text for r in sections[":requirements"].items[1:]
+        )
+    scope = _read_objects(problem, sections.get(":objects"), domain, pctx.enter("objects"))
+    if ":init" in sections:
+        _read_init(problem, sections[":init"], scope, pctx.enter("init"))
+    if ":goal" not in sections:
+        raise pctx.error("problem has no :goal", root, expected="(:goal condition)", found="none")
+    goal = sections[":goal"]
+    if len(goal.items) != 2:
+        raise pctx.error("malformed :goal", goal, expected="(:goal condition)")
+    problem.goal = read_condition(goal.items[1], pctx.enter("goal"), scope)
+    if ":metric" in sections:
+        problem.metric = _read_metric(sections[":metric"], scope, pctx.enter("metric"))
+    return problem
+
+
+def _read_domain_ref(problem: S.Problem, sections: dict, domain: S.Domain, ctx: Context) -> None:
+    ref = sections.get(":domain")
+    if ref is None or len(ref.items) != 2:
+        raise ctx.error("missing (:domain NAME)", ref, expected="(:domain NAME)")
+    problem.domain_name = expect_name(ref.items[1], ctx, "a domain name").text
+    if problem.domain_name != domain.name:
+        ctx.warn(
+            f"problem names domain '{problem.domain_name}' but the domain file defines "
+            f"'{domain.name}'",
+            ref.pos,
+        )
+
+
+def _read_objects(problem: S.Problem, lst: SList | None, domain: S.Domain, ctx: Context) -> Scope:
+    params = read_typed_list(lst.items[1:], ctx, variables=False) if lst else []
+    check_declared_types(domain, params, ctx)
+    for p in params:
+        if p.name in domain.constants:
+            ctx.warn(f"object '{p.name}' repeats a domain constant; using the constant", p.pos)
+            continue
+        problem.objects[p.name] = p.types
+    return Scope(domain, {**domain.constants, **problem.objects})
+
+
+def _read_init(problem: S.Problem, lst: SList, scope: Scope, ctx: Context) -> None:
+    domain = scope.domain
+    for item in lst.items[1:]:
+        fact = expect_list(item, ctx, "an init fact '(p a b)' or '(= (f a) v)'")
+        head = head_of(fact)
+        if head == "=":
+            _read_init_value(problem, fact, scope, ctx)
+        elif (
+            head == "at"
+            and len(fact.items) == 3
+            and parse_number(getattr(fact.items[1], "text", "")) is not None
+        ):
+            raise ctx.unsupported("timed initial literals", fact)
+        elif head in domain.predicates:
+            args = read_args(fact, domain.predicates[head], ctx, scope)
+            problem.init_facts.append(S.PredRef(head, args, fact.pos))
+        elif head is not None and not head.startswith(":"):
+            ctx.warn(f"init fact of undeclared predicate '{head}' ignored", fact.pos)
+        else:
+            raise ctx.error("expected an init fact", fact, expected="(p a b) or (= (f a) v)")
+
+
+def _read_init_value(problem: S.Problem, fact: SList, scope: Scope, ctx: Context) -> None:
+    if len(fact.items) != 3:
+        raise ctx.error("malformed numeric init", fact, expected="(= (f a) number)")
+    target = expect_list(fact.items[1], ctx, "a function term '(f a)'")
+    name = head_of(target)
+    if name not in scope.domain.functions:
+        ctx.warn(f"value of undeclared function '{name}' ignored", target.pos)
+        return
+    args = read_args(target, scope.domain.functions[name], ctx, scope)
+    value_node = fact.items[2]
+    value = parse_number(getattr(value_node, "text", ""))
+    if value is None:
+        raise ctx.error("initial value must be a number", value_node, expected="a number")
+    problem.init_values.append(S.InitValue(S.FluentRef(name, args, target.pos), value))
+
+
+def _read_metric(lst: SList, scope: Scope, ctx: Context) -> tuple[str, S.NumExpr | None, str]:
+    if len(lst.items) != 3:
+        raise ctx.error("malformed :metric", lst, expected="(:metric minimize expression)")
+    direction = expect_atom(lst.items[1], ctx, "minimize or maximize").text
+    if direction not in ("minimize", "maximize"):
+        raise ctx.error("bad metric direction", lst.items[1], expected="minimize or maximize")
+    body = lst.items[2]
+    text = _render(body)
+    if isinstance(body, SList) and head_of(body) == "total-time" or text == "total-time":
+        return direction, None, text
+    return direction, read_num(body, ctx, scope), text
+
+
+def _render(node) -> str:
+    if isinstance(node, SList):
+        return "(" + " ".join(_render(i) for i in node.items) + ")"
+    return node.raw

@@ -1,0 +1,120 @@
+"""Pass 1 of parsing: a Lisp tokenizer that keeps line:column for every node.
+
+Atoms are lower-cased (PDDL names are case-insensitive); the original spelling is kept
+for messages. Comments run from ``;`` to the end of the line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .errors import InputError, Position
+
+
+@dataclass(frozen=True)
+class SAtom:
+    text: str  # lower-cased
+    raw: str
+    pos: Position
+
+    def describe(self) -> str:
+        return f"'{self.raw}'"
+
+
+@dataclass(frozen=True)
+class SList:
+    items: tuple[SExpr, ...]
+    pos: Position
+
+    def describe(self) -> str:
+        head = self.items[0] if self.items else None
+        if isinstance(head, SAtom):
+            return f"'({head.raw} ...)'"
+        return "'()'" if head is None else "a nested list"
+
+
+SExpr = SAtom | SList
+
+
+def _scan(text: str, filename: str):
+    """Yield (kind, lexeme, position): kind is '(', ')' or 'atom'."""
+    line, col, i, n = 1, 1, 0, len(text)
+    while i < n:
+        ch = text[i]
+        if ch == "\n":
+            line, col, i = line + 1, 1, i + 1
+        elif ch.isspace():
+            col, i = col + 1, i + 1
+        elif ch == ";":
+            while i < n and text[i] != "\n":
+                i += 1
+        elif ch in "()":
+            yield ch, ch, Position(filename, line, col)
+            col, i = col + 1, i + 1
+        else:
+            start = i
+            while i < n and not text[i].isspace() and text[i] not in "();":
+                i += 1
+            yield "atom", text[start:i], Position(filename, line, col)
+            col += i - start
+
+
+def parse_sexprs(text: str, filename: str) -> list[SExpr]:
+    """All top-level s-expressions of ``text``; raises InputError when unbalanced."""
+    stack: list[tuple[Position, list[SExpr]]] = []
+    top: list[SExpr] = []
+    for kind, lexeme, pos in _scan(text, filename):
+        if kind == "(":
+            stack.append((pos, []))
+        elif kind == ")":
+            if not stack:
+                raise InputError(
+                    "unbalanced parentheses", pos, expected="'(' or end of file", found="')'"
+                )
+            open_pos, items = stack.pop()
+            node = SList(tuple(items), open_pos)
+            (stack[-1][1] if stack else top).append(node)
+        else:
+            atom = SAtom(lexeme.lower(), lexeme, pos)
+            (stack[-1][1] if stack else top).append(atom)
+    if stack:
+        open_pos = stack[-1][0]
+        end = _end_position(text, filename)
+        raise InputError(
+            f"unbalanced parentheses: '(' opened at {open_pos.line}:{open_pos.col} is never closed",
+            end,
+            expected="')'",
+            found="end of file",
+        )
+    return top
+
+
+def _end_position(text: str, filename: str) -> Position:
+    lines = text.split("\n")
+    return Position(filename, len(lines), len(lines[-1]) + 1)
+
+
+def read_single(text: str, filename: str, what: str) -> SList:
+    """The one top-level list a PDDL file must hold (``what`` names it for messages)."""
+    exprs = parse_sexprs(text, filename)
+    if not exprs:
+        raise InputError(
+            f"empty {what} file",
+            Position(filename, 1, 1),
+            expected="'(define ...)'",
+            found="nothing",
+        )
+    first = exprs[0]
+    if not isinstance(first, SList):
+        raise InputError(
+            f"not a {what}", first.pos, expected="'(define ...)'", found=first.describe()
+        )
+    if len(exprs) > 1:
+        extra = exprs[1]
+        raise InputError(
+            f"text after the end of the {what}",
+            extra.pos,
+            expected="end of file",
+            found=extra.describe(),
+        )
+    return first
