@@ -80,7 +80,9 @@ class Grounder:
             return self._comparison(f, b)
         if isinstance(f, S.Quantified):
             parts = [
-                self.condition(f.body, {**b, **dict(zip([p.name for p in f.params], objs))})
+                self.condition(
+                    f.body, {**b, **dict(zip([p.name for p in f.params], objs, strict=True))}
+                )
                 for objs in product(*(self.objects_of(p.types) for p in f.params))
             ]
             return conj(parts) if f.quantifier == "forall" else disj(parts)
@@ -167,7 +169,7 @@ class Grounder:
                 out.extend(self._when(item, b, rates))
             else:
                 for objs in product(*(self.objects_of(p.types) for p in item.params)):
-                    inner = {**b, **dict(zip([p.name for p in item.params], objs))}
+                    inner = {**b, **dict(zip([p.name for p in item.params], objs, strict=True))}
                     out.extend(self.effects(item.effects, inner, rates))
         return out
 

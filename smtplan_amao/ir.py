@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Literal, Union
+from typing import Literal
 
 from .poly import Poly
 
@@ -57,7 +57,7 @@ class Or:
     items: tuple[Condition, ...]
 
 
-Condition = Union[Truth, Atom, Compare, Not, And, Or]
+Condition = Truth | Atom | Compare | Not | And | Or
 TRUE = Truth(True)
 FALSE = Truth(False)
 
@@ -88,7 +88,7 @@ class ConditionalEffect:
     effects: tuple[Effect, ...]
 
 
-Effect = Union[BoolEffect, NumericEffect, ConditionalEffect]
+Effect = BoolEffect | NumericEffect | ConditionalEffect
 
 
 @dataclass(frozen=True)

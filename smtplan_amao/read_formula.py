@@ -61,7 +61,7 @@ def read_args(node: SList, sig: S.Signature, ctx: Context, scope: Scope) -> tupl
             found=f"{len(args)}",
         )
     names = []
-    for arg_node, param in zip(args, sig.params):
+    for arg_node, param in zip(args, sig.params, strict=True):
         name, types = read_term(arg_node, ctx, scope)
         if not types_compatible(scope.domain, types, param.types):
             raise ctx.error(

@@ -87,11 +87,7 @@ def _read_init(problem: S.Problem, lst: SList, scope: Scope, ctx: Context) -> No
         head = head_of(fact)
         if head == "=":
             _read_init_value(problem, fact, scope, ctx)
-        elif (
-            head == "at"
-            and len(fact.items) == 3
-            and parse_number(getattr(fact.items[1], "text", "")) is not None
-        ):
+        elif head == "at" and len(fact.items) == 3 and _is_number(fact.items[1]):
             raise ctx.unsupported("timed initial literals", fact)
         elif head in domain.predicates:
             args = read_args(fact, domain.predicates[head], ctx, scope)
@@ -100,6 +96,10 @@ def _read_init(problem: S.Problem, lst: SList, scope: Scope, ctx: Context) -> No
             ctx.warn(f"init fact of undeclared predicate '{head}' ignored", fact.pos)
         else:
             raise ctx.error("expected an init fact", fact, expected="(p a b) or (= (f a) v)")
+
+
+def _is_number(node) -> bool:
+    return parse_number(getattr(node, "text", "")) is not None
 
 
 def _read_init_value(problem: S.Problem, fact: SList, scope: Scope, ctx: Context) -> None:

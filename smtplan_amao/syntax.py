@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Literal, Union
+from typing import Literal
 
 from .errors import Position
 
@@ -54,7 +54,7 @@ class Neg:
     arg: NumExpr
 
 
-NumExpr = Union[Num, FluentRef, TimeRef, BinOp, Neg]
+NumExpr = Num | FluentRef | TimeRef | BinOp | Neg
 
 
 # -- conditions ---------------------------------------------------------------
@@ -99,7 +99,7 @@ class Constant:
     value: bool
 
 
-Formula = Union[PredRef, Comparison, Equality, Connective, Quantified, Constant]
+Formula = PredRef | Comparison | Equality | Connective | Quantified | Constant
 
 
 # -- effects ------------------------------------------------------------------
@@ -141,7 +141,7 @@ class ForallEffect:
     effects: tuple[EffectItem, ...]
 
 
-EffectItem = Union[Literal_, Assignment, ContinuousEffect, When, ForallEffect]
+EffectItem = Literal_ | Assignment | ContinuousEffect | When | ForallEffect
 
 
 # -- declarations -------------------------------------------------------------
