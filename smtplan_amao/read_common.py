@@ -63,7 +63,7 @@ def head_of(node: SList) -> str | None:
 def expect_name(node: SExpr, ctx: Context, what: str) -> SAtom:
     atom = expect_atom(node, ctx, what)
     if atom.text.startswith(("?", ":", "-")) or atom.text[0].isdigit():
-        raise ctx.error(f"invalid {what}", atom, expected=what)
+        raise ctx.error(f"expected {what}", atom, expected=what)
     return atom
 
 

@@ -1,0 +1,233 @@
+"""Parser, type checks and grounding on good and bad inputs, with exact messages."""
+
+from fractions import Fraction
+
+import pytest
+
+from smtplan_amao import ir
+from smtplan_amao.errors import ExitCode, InputError, UnsupportedFeature
+from smtplan_amao.pipeline import load_task, task_sizes
+from smtplan_amao.poly import Poly
+
+from .conftest import FIXTURES
+
+TANK_D = FIXTURES / "parser" / "tank-domain.pddl"
+TANK_P = FIXTURES / "parser" / "tank-problem"
+
+
+def test_tank_grounds_with_static_folding():
+    warnings = []
+    task = load_task(TANK_D, TANK_P, warnings)
+    assert warnings == []
+    # 'linked' is static: (open main) is dropped because (linked main main) is false
+    assert sorted(a.name for a in task.actions) == [
+        "(close a)",
+        "(close b)",
+        "(close main)",
+        "(open a)",
+        "(open b)",
+    ]
+    fill = next(p for p in task.processes if p.name == "(fill a)")
+    assert fill.rates == (ir.RateTerm("(level a)", Poly.const(2)),)
+    overflow = next(e for e in task.events if e.name == "(overflow a)")
+    assert overflow.precondition == ir.And(
+        (ir.Atom("(filling a)"), ir.Compare(">=", Poly.var("(level a)") - 10))
+    )
+    assert task.init_values["(level b)"] == Fraction(3, 2)
+    assert task.metric is not None and task.metric.expr is None
+    assert task_sizes(task)["flows"] == "constant"
+    assert task.requirements == (":fluents", ":negative-preconditions", ":time", ":typing")
+
+
+def test_names_are_case_insensitive(write):
+    text = (
+        TANK_D.read_text()
+        .replace("(:action close", "(:ACTION Close")
+        .replace("(filling ?t)))\n  (:process", "(FILLING ?T)))\n  (:process")
+    )
+    task = load_task(write("d.pddl", text), TANK_P)
+    assert task.action("(close a)") is not None
+
+
+DOMAIN = """(define (domain d)
+  (:requirements :typing :fluents)
+  (:types link plane)
+  (:constants h - plane)
+  (:predicates (p ?l - link) (q ?l - link ?x - plane))
+  (:functions (angle ?l - link ?x - plane) (speed))
+  {body})"""
+PROBLEM = """(define (problem p) (:domain d)
+  (:objects l1 l2 - link v - plane)
+  (:init (p l1) (= (angle l1 v) 10) (= (speed) 1))
+  (:goal {goal}))"""
+GOOD_PROCESS = """(:process move :parameters (?l - link ?x - plane) :precondition (p ?l)
+    :effect (increase (angle ?l ?x) (* #t (speed))))"""
+
+BAD_DOMAINS = [
+    (
+        "(:action a :parameters (?l - link) :effect (p ?l)",
+        "unbalanced parentheses",
+        "7:53",
+        "'(' opened at 1:1 is never closed: expected ')', found end of file",
+    ),
+    (
+        "(:action a :parameters (?l - linc) :effect (p ?l))",
+        "undeclared type 'linc'",
+        "7:27",
+        "expected a type declared in :types, found 'linc'",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effect (r ?l))",
+        "expected an effect",
+        "7:46",
+        "in domain d > action a > effect",
+    ),
+    (
+        "(:action a :parameters (?l - link) :precondition (r ?l) :effect (p ?l))",
+        "undeclared predicate 'r'",
+        "7:53",
+        "in domain d > action a > precondition",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effect (p ?l ?l))",
+        "wrong number of arguments for 'p'",
+        "7:46",
+        "expected 1 argument(s), found 2",
+    ),
+    (
+        "(:action a :parameters (?x - plane) :effect (p ?x))",
+        "type mismatch for argument ?l of 'p'",
+        "7:50",
+        "expected type link, found '?x' of type plane",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effect (p ?m))",
+        "undeclared variable '?m'",
+        "7:49",
+        "found '?m'",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effect (increase (angle ?l h) (* #t (speed))))",
+        "'#t' outside a continuous effect",
+        "7:72",
+        "in domain d > action a > effect",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effect (increase (size ?l) 1))",
+        "expected a numeric expression",
+        "7:57",
+        "found 'size'",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effects (p ?l))",
+        "unknown keyword",
+        "7:38",
+        "expected :parameters or :precondition or :effect, found ':effects'",
+    ),
+    ("(:actions a)", "unknown domain section", "7:4", "found ':actions'"),
+    (
+        "(:process m :parameters (?l - link) :precondition (p ?l) "
+        ":effect (increase (angle ?l h) (speed)))",
+        "continuous effect without a '#t' factor",
+        "7:91",
+        "expected (* #t e), (* e #t) or #t",
+    ),
+    (
+        "(:durative-action m :parameters () :duration (= ?duration 1))",
+        "unsupported PDDL+ feature: :durative-action section",
+        "7:3",
+        "",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effect (p ?l))) )",
+        "unbalanced parentheses",
+        "7:55",
+        "expected '(' or end of file, found ')'",
+    ),
+]
+
+
+@pytest.mark.parametrize(("body", "message", "where", "detail"), BAD_DOMAINS)
+def test_bad_domain_gives_one_clear_message(write, body, message, where, detail):
+    domain = write("d.pddl", DOMAIN.format(body=body))
+    problem = write("p.pddl", PROBLEM.format(goal="(p l1)"))
+    with pytest.raises(InputError) as info:
+        load_task(domain, problem)
+    text = str(info.value)
+    assert text.startswith(f"{domain}:{where}: error: {message}"), text
+    assert detail in text
+    expected_code = ExitCode.UNSUPPORTED if "unsupported" in message else ExitCode.INPUT_ERROR
+    assert info.value.exit_code == expected_code
+
+
+BAD_PROBLEMS = [
+    ("(p l3)", "undeclared object or constant 'l3'", "4:13"),
+    ("(p v)", "type mismatch for argument ?l of 'p'", "4:13"),
+    ("(> (angle l1) 3)", "wrong number of arguments for 'angle'", "4:13"),
+    ("(and (p l1) (at 3 (p l1)))", "unsupported PDDL+ feature: timed conditions", "4:22"),
+]
+
+
+@pytest.mark.parametrize(("goal", "message", "where"), BAD_PROBLEMS)
+def test_bad_problem_gives_one_clear_message(write, goal, message, where):
+    domain = write("d.pddl", DOMAIN.format(body=GOOD_PROCESS))
+    problem = write("p.pddl", PROBLEM.format(goal=goal))
+    with pytest.raises(InputError) as info:
+        load_task(domain, problem)
+    assert str(info.value).startswith(f"{problem}:{where}: error: {message}"), str(info.value)
+
+
+def test_published_quirks_are_warnings_not_errors(write):
+    domain = write(
+        "d.pddl", DOMAIN.format(body=GOOD_PROCESS).replace("(:requirements :typing :fluents)", "")
+    )
+    problem = write(
+        "p.pddl",
+        """(define (problem p) (:domain d)
+      (:objects l1 l2 - link v h - plane)
+      (:init (p l1) (ghost l1) (= (weight l2) 4) (= (angle l1 v) 10) (= (speed) 1))
+      (:goal (> (angle l1 v) 11)))""",
+    )
+    warnings = []
+    task = load_task(domain, problem, warnings)
+    messages = [w.message for w in warnings]
+    assert any("no :requirements" in m for m in messages)
+    assert any("object 'h' repeats a domain constant" in m for m in messages)
+    assert any("undeclared predicate 'ghost' ignored" in m for m in messages)
+    assert any("undeclared function 'weight' ignored" in m for m in messages)
+    assert [p.name for p in task.processes if p.name.startswith("(move l1")] == [
+        "(move l1 h)",
+        "(move l1 v)",
+    ]
+
+
+def test_time_factor_in_either_order_and_decrease(write):
+    body = """(:process m :parameters (?l - link) :precondition (p ?l)
+      :effect (and (decrease (angle ?l h) (* #t 2 (speed))) (increase (angle ?l h) #t)))"""
+    task = load_task(
+        write("d.pddl", DOMAIN.format(body=body)), write("p.pddl", PROBLEM.format(goal="(p l1)"))
+    )
+    process = next(p for p in task.processes if p.name == "(m l1)")
+    assert [r.rate for r in process.rates] == [Poly.const(-2), Poly.const(1)]
+
+
+def test_forall_when_imply_and_equality_are_grounded(write):
+    body = """(:action a :parameters (?l - link)
+      :precondition (and (imply (p ?l) (exists (?m - link) (not (= ?m ?l)))))
+      :effect (forall (?m - link) (when (p ?m) (q ?m h))))"""
+    task = load_task(
+        write("d.pddl", DOMAIN.format(body=body)), write("p.pddl", PROBLEM.format(goal="(q l1 h)"))
+    )
+    action = task.action("(a l1)")
+    assert action.precondition == ir.TRUE  # p is static and exists holds
+    assert action.effects == (ir.BoolEffect("(q l1 h)", True),)  # (p l2) is false
+
+
+def test_division_by_fluent_is_named_as_unsupported(write):
+    body = """(:action a :parameters (?l - link) :precondition (p ?l)
+      :effect (assign (angle ?l h) (/ 1 (angle ?l h))))"""
+    with pytest.raises(UnsupportedFeature, match="division by a non-constant expression"):
+        load_task(
+            write("d.pddl", DOMAIN.format(body=body)),
+            write("p.pddl", PROBLEM.format(goal="(p l1)")),
+        )
