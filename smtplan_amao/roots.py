@@ -1,0 +1,200 @@
+"""Exact numbers and exact real-root isolation of univariate polynomials.
+
+A number (:data:`Num`) is a :class:`~fractions.Fraction` whenever it is rational (the
+fast path) and an exact sympy expression only when it is irrational (a square root
+from a quadratic, or a ``CRootOf`` for higher degree). No float tolerance is ever
+used to decide a sign: :func:`exact_sign` decides zero exactly (sympy's own
+``is_zero`` or, when undecided, the minimal polynomial) and only then uses
+precision-doubling evaluation to tell the sign of a number known to be non-zero.
+
+A univariate polynomial in the elapsed time ``tau`` is a coefficient list, lowest
+degree first: ``[c0, c1, c2]`` is ``c0 + c1*tau + c2*tau**2``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from fractions import Fraction
+from typing import Any
+
+import sympy
+
+from .errors import UnsupportedFeature
+
+Num = Fraction | Any  # Fraction, or an exact irrational sympy expression
+Coeffs = Sequence[Num]
+_TAU = sympy.Symbol("tau")
+
+
+def normalize(x: Any) -> Num:
+    """Canonical exact form: Fraction when rational, else an expanded sympy number."""
+    if isinstance(x, Fraction):
+        return x
+    if isinstance(x, int):
+        return Fraction(x)
+    if isinstance(x, float):
+        raise TypeError(f"float {x!r} reached exact arithmetic")
+    x = sympy.sympify(x)
+    if x.is_Rational:
+        return Fraction(int(x.p), int(x.q))
+    expanded = sympy.expand(x)
+    if expanded.is_Rational:
+        return Fraction(int(expanded.p), int(expanded.q))
+    return expanded
+
+
+def is_exact_zero(x: Num) -> bool:
+    return exact_sign(x) == 0
+
+
+def exact_sign(x: Num) -> int:
+    """-1, 0 or 1, decided exactly."""
+    if isinstance(x, (Fraction, int)):
+        return (x > 0) - (x < 0)
+    x = sympy.sympify(x)
+    if x.is_Rational:
+        return (x > 0) - (x < 0)
+    if x.is_zero is None:
+        mp = sympy.minimal_polynomial(x, sympy.Symbol("z"))
+        if mp.as_poly().degree() == 1 and mp.as_poly().TC() == 0:
+            return 0
+    elif x.is_zero:
+        return 0
+    if x.is_positive is True:
+        return 1
+    if x.is_negative is True:
+        return -1
+    return _sign_of_nonzero(x)
+
+
+def _sign_of_nonzero(x: Any) -> int:
+    """Sign of a number proven non-zero, by evaluation at increasing precision."""
+    for digits in (30, 60, 120, 240, 480, 960):
+        approx = x.evalf(digits)
+        if approx.is_Number and abs(approx) > sympy.Float(10) ** (-(digits // 2)):
+            return 1 if approx > 0 else -1
+    raise UnsupportedFeature(f"cannot decide the sign of {x}", found=str(x))
+
+
+def compare(a: Num, b: Num) -> int:
+    """Exact three-way comparison of two numbers."""
+    if isinstance(a, Fraction) and isinstance(b, Fraction):
+        return (a > b) - (a < b)
+    return exact_sign(normalize(a - b))
+
+
+def to_float(x: Num) -> float:
+    return float(x) if isinstance(x, Fraction) else float(sympy.N(x, 20))
+
+
+def num_str(x: Num) -> str:
+    """Exact text: ``3/2`` for rationals, sympy's form (``sqrt(2) + 1``) otherwise."""
+    return str(x)
+
+
+def strip(coeffs: Coeffs) -> list[Num]:
+    """Normalise coefficients and drop exact-zero leading terms."""
+    out = [normalize(c) for c in coeffs]
+    while out and is_exact_zero(out[-1]):
+        out.pop()
+    return out
+
+
+def evaluate_at(coeffs: Coeffs, tau: Num) -> Num:
+    """Horner evaluation, exact."""
+    total: Any = Fraction(0)
+    for c in reversed(list(coeffs)):
+        total = total * tau + c
+    return normalize(total)
+
+
+def derivative(coeffs: Coeffs) -> list[Num]:
+    return [normalize(c * k) for k, c in enumerate(coeffs) if k > 0]
+
+
+def sign_after(coeffs: Coeffs, tau: Num) -> int:
+    """Sign of the polynomial on ``(tau, tau + eps)``: first non-zero derivative at tau."""
+    current = strip(coeffs)
+    while current:
+        s = exact_sign(evaluate_at(current, tau))
+        if s != 0:
+            return s
+        current = strip(derivative(current))
+    return 0
+
+
+def real_roots(coeffs: Coeffs) -> list[Num]:
+    """Distinct real roots, ascending; an identically zero polynomial has none."""
+    c = strip(coeffs)
+    if len(c) <= 1:
+        return []
+    if len(c) == 2:
+        return [normalize(-c[0] / c[1])]
+    if all(isinstance(x, Fraction) for x in c):
+        return _rational_coeff_roots(c)
+    if len(c) == 3:
+        return _quadratic_roots(c[0], c[1], c[2])
+    raise UnsupportedFeature(
+        "root isolation of a polynomial of degree > 2 with irrational coefficients",
+        found=" + ".join(f"({x})*tau^{k}" for k, x in enumerate(c)),
+    )
+
+
+def _rational_coeff_roots(c: list[Fraction]) -> list[Num]:
+    if len(c) == 3:
+        rational = _rational_quadratic(c[0], c[1], c[2])
+        if rational is not None:
+            return rational
+    expr = sum(sympy.Rational(x.numerator, x.denominator) * _TAU**k for k, x in enumerate(c))
+    roots = sympy.Poly(expr, _TAU).real_roots()
+    return _sorted_distinct([normalize(r) for r in roots])
+
+
+def _rational_quadratic(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Num] | None:
+    """Roots when the discriminant is a rational square (else None: irrational)."""
+    disc = c1 * c1 - 4 * c2 * c0
+    if disc < 0:
+        return []
+    root = _fraction_sqrt(disc)
+    if root is None:
+        return None
+    return _sorted_distinct([(-c1 - root) / (2 * c2), (-c1 + root) / (2 * c2)])
+
+
+def _fraction_sqrt(x: Fraction) -> Fraction | None:
+    num, den = sympy.integer_nthroot(x.numerator, 2), sympy.integer_nthroot(x.denominator, 2)
+    if num[1] and den[1]:
+        return Fraction(int(num[0]), int(den[0]))
+    return None
+
+
+def _quadratic_roots(c0: Num, c1: Num, c2: Num) -> list[Num]:
+    disc = normalize(c1 * c1 - 4 * c2 * c0)
+    s = exact_sign(disc)
+    if s < 0:
+        return []
+    root = normalize(sympy.sqrt(sympy.sympify(disc)))
+    return _sorted_distinct(
+        [normalize((-c1 - root) / (2 * c2)), normalize((-c1 + root) / (2 * c2))]
+    )
+
+
+def _sorted_distinct(values: list[Num]) -> list[Num]:
+    ordered: list[Num] = []
+    for v in values:
+        pos = 0
+        while pos < len(ordered) and compare(ordered[pos], v) < 0:
+            pos += 1
+        if pos < len(ordered) and compare(ordered[pos], v) == 0:
+            continue
+        ordered.insert(pos, v)
+    return ordered
+
+
+def roots_in(coeffs: Coeffs, low: Num, high: Num | None) -> list[Num]:
+    """Distinct real roots ``r`` with ``low < r <= high`` (``high=None``: unbounded)."""
+    return [
+        r
+        for r in real_roots(coeffs)
+        if compare(r, low) > 0 and (high is None or compare(r, high) <= 0)
+    ]

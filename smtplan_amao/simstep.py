@@ -1,0 +1,127 @@
+"""The continuous part of one simulation step: process activity, limits, next change.
+
+See the semantics in :mod:`smtplan_amao.validate`: a process is active after ``t``
+when its precondition holds on ``(t, t + eps)`` under the flow it induces (iterated
+to a fixpoint); an event is enabled at ``t`` when its precondition holds exactly at
+``t`` or on ``(t, t + eps)``; the next happening in an interval is the first exact
+root of a comparison along the trajectory at which either changes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from . import ir
+from .evaluate import State, compares_in, holds, holds_with
+from .flows import Rates, UPoly, active_rates, advance, along, trajectories
+from .poly import Poly
+from .roots import Num, compare, exact_sign, roots_in
+
+MAX_SETTLE = 10
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """The processes active from the current instant on, and their summed rates."""
+
+    active: tuple[str, ...]
+    rates: Rates
+
+
+def right_signs(state: State, rates: Rates) -> Callable[[ir.Compare], int]:
+    """``sign_of(compare)``: the sign of each comparison on ``(t, t + eps)``."""
+    traj = trajectories(rates, state.values)
+    memo: dict[Poly, int] = {}
+
+    def sign_of(cmp: ir.Compare) -> int:
+        if cmp.expr not in memo:
+            memo[cmp.expr] = _first_sign(along(cmp.expr, traj, state.values))
+        return memo[cmp.expr]
+
+    return sign_of
+
+
+def _first_sign(path: UPoly) -> int:
+    """Sign of a polynomial in tau just after 0: its lowest non-zero coefficient."""
+    for c in path.coeffs:
+        s = exact_sign(c)
+        if s != 0:
+            return s
+    return 0
+
+
+def holds_right(cond: ir.Condition, state: State, rates: Rates) -> bool:
+    """Truth of ``cond`` on ``(t, t + eps)`` under the flow ``rates``."""
+    return holds_with(cond, state, right_signs(state, rates))
+
+
+def event_enabled(event: ir.GroundEvent, state: State, dyn: Dynamics) -> bool:
+    """Exactly true now, or true just after now (the infimum of its true set)."""
+    return holds(event.precondition, state) or (
+        bool(dyn.rates) and holds_right(event.precondition, state, dyn.rates)
+    )
+
+
+def settle(task: ir.Task, state: State) -> Dynamics | None:
+    """The fixpoint of process activity at ``state``; None if it does not settle."""
+    active = tuple(p.name for p in task.processes if holds(p.precondition, state))
+    for _ in range(MAX_SETTLE):
+        rates = _rates_of(task, active)
+        sign_of = right_signs(state, rates)
+        now = tuple(p.name for p in task.processes if holds_with(p.precondition, state, sign_of))
+        if now == active:
+            return Dynamics(active, rates)
+        active = now
+    return None
+
+
+def _rates_of(task: ir.Task, active: tuple[str, ...]) -> Rates:
+    names = set(active)
+    return active_rates(p for p in task.processes if p.name in names)
+
+
+def next_change(task: ir.Task, state: State, dyn: Dynamics, horizon: Num) -> Num | None:
+    """Earliest ``tau`` in ``(0, horizon]`` at which an event or a process switches."""
+    if not dyn.rates:
+        return None
+    traj = trajectories(dyn.rates, state.values)
+    for tau in _candidates(task, state, traj, horizon):
+        later = state.with_values(advance(traj, state.values, tau))
+        if _changes_at(task, later, dyn):
+            return tau
+    return None
+
+
+def _candidates(task: ir.Task, state: State, traj: dict[str, UPoly], horizon: Num) -> list[Num]:
+    conditions = [e.precondition for e in task.events] + [p.precondition for p in task.processes]
+    exprs = {c.expr for cond in conditions for c in compares_in(cond)}
+    moving = set(traj)
+    found: list[Num] = []
+    for expr in exprs:
+        if not expr.variables() & moving:
+            continue
+        path = along(expr, traj, state.values)
+        found.extend(roots_in(path.coeffs, 0, horizon))
+    return _sort_distinct(found)
+
+
+def _sort_distinct(values: list[Num]) -> list[Num]:
+    import functools
+
+    ordered = sorted(values, key=functools.cmp_to_key(compare))
+    out: list[Num] = []
+    for v in ordered:
+        if not out or compare(out[-1], v) != 0:
+            out.append(v)
+    return out
+
+
+def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
+    if any(event_enabled(e, state, dyn) for e in task.events):
+        return True
+    sign_of = right_signs(state, dyn.rates)
+    active = set(dyn.active)
+    return any(
+        (p.name in active) != holds_with(p.precondition, state, sign_of) for p in task.processes
+    )

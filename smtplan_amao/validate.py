@@ -1,0 +1,312 @@
+"""Exact, SMT-free simulation and validation of timed PDDL+ plans.
+
+Semantics, case by case:
+
+* **State.** True Boolean atoms plus exact numeric values (Fraction; a sympy exact
+  number only after an event at an irrational instant). Time is exact too.
+* **Actions.** The actions of one time point are applied in plan order. Each
+  precondition is checked exactly against the state left by the previous action,
+  including the events cascaded after it. An action the ground task does not have
+  (unknown, or pruned by the grounder because its static part is false) is a
+  violation.
+* **Events** fire as soon as their precondition holds, at the time 0 initial
+  state too and at the instant of the action whose effect enables them. A cascade
+  is a sequence of levels: all enabled events fire together (effects evaluated in
+  the state before the level), then the next level is computed, up to a fixpoint.
+  An event that is still enabled right after it fired, or a cascade deeper than
+  ``max_cascade``, is reported as a livelock.
+* **Strict thresholds / limits.** A process or event precondition is evaluated at an
+  instant ``t`` with the flow that is active from ``t`` on: a comparison whose
+  polynomial is exactly zero at ``t`` takes the sign of its first non-zero time
+  derivative (the sign on ``(t, t + eps)``). An *event* is enabled when its
+  precondition holds exactly at ``t`` or on ``(t, t + eps)``, i.e. it fires at the
+  infimum of the instants at which it holds: ``(> (angle) 360)`` fires at the
+  instant the angle reaches 360 while increasing. A *process* is active on the
+  interval after ``t`` when its precondition holds on ``(t, t + eps)``; since the
+  flow depends on the active processes, activity is iterated to a fixpoint.
+  Action preconditions and the goal are checked exactly at their instant.
+* **Processes** active at the same time add their rate terms per fluent. Their
+  discrete (Boolean) effects, as in the paper's Original formulation, take effect
+  at every happening at which the process is active, starting at the instant it
+  becomes active; they are applied as a cascade level.
+* **Flow.** Between happenings the system is integrated in closed form
+  (:mod:`smtplan_amao.flows`). A happening is created at the earliest instant in
+  the interval at which an event becomes enabled or a process's activity changes:
+  the candidates are the exact real roots (:mod:`smtplan_amao.roots`) of every
+  comparison along the trajectory, inspected in order. Flow-triggered events at
+  the time of a plan step fire before the step's actions.
+* **Goal** is checked at the plan's end time (the explicit end, else the last
+  step's time), after the actions and cascades there.
+* **Report.** Valid, or the first violation with its time, happening index,
+  failed condition and state; the trace lists every happening (time, actions,
+  events, active processes, state after).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from . import ir
+from .evaluate import (
+    EffectConflict,
+    State,
+    UndefinedFluent,
+    apply_effects,
+    failing_part,
+    holds,
+    initial_state,
+    show_condition,
+)
+from .flows import advance, trajectories
+from .plan import Plan, PlanStep, format_time, plan_to_json
+from .roots import Num, compare, to_float
+from .simstep import Dynamics, event_enabled, next_change, settle
+
+MAX_CASCADE = 100
+MAX_HAPPENINGS = 10_000
+
+
+@dataclass
+class Happening:
+    time: Num
+    actions: list[str] = field(default_factory=list)
+    events: list[str] = field(default_factory=list)
+    processes: tuple[str, ...] = ()  # active after the happening
+    state: State = field(default_factory=State)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "time": format_time(self.time),
+            "time_float": to_float(self.time),
+            "actions": self.actions,
+            "events": self.events,
+            "processes": list(self.processes),
+            "state": self.state.to_json(),
+        }
+
+
+@dataclass
+class Failure:
+    kind: str  # precondition, unknown-action, goal, livelock, effect, undefined, zeno
+    time: Num
+    happening: int
+    message: str
+    condition: str | None
+    state: State
+
+    def describe(self) -> str:
+        text = (
+            f"invalid at time {format_time(self.time)} (happening {self.happening}): {self.message}"
+        )
+        if self.condition:
+            text += f"\n  failed condition: {self.condition}"
+        return text + "\n  state:\n    " + self.state.describe().replace("\n", "\n    ")
+
+
+@dataclass
+class ValidationReport:
+    plan: Plan
+    happenings: list[Happening]
+    final_state: State
+    failure: Failure | None
+    end_time: Num
+
+    @property
+    def valid(self) -> bool:
+        return self.failure is None
+
+    def describe(self) -> str:
+        if self.failure is not None:
+            return "Plan INVALID: " + self.failure.describe()
+        return (
+            f"Plan valid: {len(self.plan.steps)} steps, {len(self.happenings)} happenings, "
+            f"goal holds at end time {format_time(self.end_time)}"
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        events = [(h.time, h.events) for h in self.happenings if h.events]
+        data = plan_to_json(self.plan, "valid" if self.valid else "invalid", events)
+        data["trace"] = [h.to_json() for h in self.happenings]
+        data["final_state"] = self.final_state.to_json()
+        data["failure"] = None if self.failure is None else _failure_json(self.failure)
+        return data
+
+
+def _failure_json(f: Failure) -> dict[str, Any]:
+    return {
+        "kind": f.kind,
+        "time": format_time(f.time),
+        "time_float": to_float(f.time),
+        "happening": f.happening,
+        "message": f.message,
+        "condition": f.condition,
+        "state": f.state.to_json(),
+    }
+
+
+class _Stop(Exception):
+    def __init__(self, failure: Failure) -> None:
+        self.failure = failure
+
+
+class _Run:
+    """One simulation: current time, state, active processes, trace."""
+
+    def __init__(self, task: ir.Task, max_cascade: int) -> None:
+        self.task, self.max_cascade = task, max_cascade
+        self.time: Num = Fraction(0)
+        self.state = initial_state(task)
+        self.dyn: Dynamics = Dynamics((), {})
+        self.trace: list[Happening] = []
+
+    def fail(self, kind: str, message: str, condition: str | None = None) -> _Stop:
+        if self.trace:
+            self.close(self.trace[-1])
+        index = len(self.trace) - 1
+        return _Stop(Failure(kind, self.time, index, message, condition, self.state))
+
+    def open_happening(self) -> Happening:
+        happening = Happening(self.time)
+        self.trace.append(happening)
+        return happening
+
+    def close(self, happening: Happening) -> None:
+        happening.state, happening.processes = self.state, self.dyn.active
+
+    def cascade(self, happening: Happening) -> None:
+        previous: set[str] = set()
+        for _ in range(self.max_cascade):
+            self.dyn = settle(self.task, self.state) or self._chatter()
+            procs = [p for p in self.task.processes if p.name in self.dyn.active and p.effects]
+            after = self._apply([e for p in procs for e in p.effects])
+            if after != self.state:
+                self.state = after
+                continue
+            fired = [e for e in self.task.events if event_enabled(e, self.state, self.dyn)]
+            if not fired:
+                return
+            again = [e.name for e in fired if e.name in previous]
+            if again:
+                raise self.fail("livelock", f"event {again[0]} is still enabled after firing")
+            self.state = self._apply([x for e in fired for x in e.effects])
+            happening.events.extend(e.name for e in fired)
+            previous = {e.name for e in fired}
+        raise self.fail("livelock", f"event cascade deeper than {self.max_cascade} levels")
+
+    def _chatter(self) -> Dynamics:
+        raise self.fail("zeno", "process activity does not settle (chattering)")
+
+    def _apply(self, effects: list[ir.Effect]) -> State:
+        try:
+            return apply_effects(effects, self.state)
+        except EffectConflict as exc:
+            raise self.fail("effect", exc.message) from exc
+
+    def act(self, step: PlanStep, happening: Happening) -> None:
+        action = self.task.action(step.action)
+        if action is None:
+            raise self.fail(
+                "unknown-action",
+                f"{step.action} (plan line {step.line}) is not a ground action of the task "
+                "(unknown, or its static precondition is false)",
+            )
+        if not holds(action.precondition, self.state):
+            part = failing_part(action.precondition, self.state)
+            raise self.fail(
+                "precondition", f"precondition of {step.action} fails", show_condition(part)
+            )
+        self.state = self._apply(list(action.effects))
+        happening.actions.append(step.action)
+        self.cascade(happening)
+
+    def move_to(self, target: Num) -> None:
+        """Let time flow to ``target``, creating happenings at every change."""
+        while compare(self.time, target) < 0:
+            if len(self.trace) > MAX_HAPPENINGS:
+                raise self.fail("zeno", f"more than {MAX_HAPPENINGS} happenings")
+            horizon = target - self.time
+            change = next_change(self.task, self.state, self.dyn, horizon)
+            tau = horizon if change is None else change
+            traj = trajectories(self.dyn.rates, self.state.values)
+            self.state = self.state.with_values(advance(traj, self.state.values, tau))
+            self.time = target if change is None else _add(self.time, tau)
+            if compare(self.time, target) < 0:
+                happening = self.open_happening()
+                self.cascade(happening)
+                self.close(happening)
+
+
+def _add(a: Num, b: Num) -> Num:
+    from .roots import normalize
+
+    return normalize(a + b)
+
+
+def simulate(
+    task: ir.Task,
+    plan: Plan,
+    until: Num | None = None,
+    check_goal: bool = False,
+    max_cascade: int = MAX_CASCADE,
+) -> ValidationReport:
+    """Run ``plan`` on ``task``; with ``until``, stop at that time (a plan prefix)."""
+    run = _Run(task, max_cascade)
+    end = plan.end() if until is None else until
+    try:
+        _execute(run, plan, end)
+        if check_goal and not holds(task.goal, run.state):
+            raise run.fail(
+                "goal", "goal does not hold", show_condition(failing_part(task.goal, run.state))
+            )
+        failure = None
+    except UndefinedFluent as exc:
+        failure = run.fail("undefined", exc.message).failure
+    except _Stop as stop:
+        failure = stop.failure
+    return ValidationReport(plan, run.trace, run.state, failure, end)
+
+
+def _execute(run: _Run, plan: Plan, end: Num) -> None:
+    happening = run.open_happening()
+    run.cascade(happening)
+    groups = [(t, s) for t, s in plan.happenings() if compare(t, end) <= 0]
+    for time, steps in groups:
+        if compare(time, run.time) > 0:
+            run.close(happening)
+            run.move_to(time)
+            happening = run.open_happening()
+            run.cascade(happening)
+        for step in steps:
+            run.act(step, happening)
+    run.close(happening)
+    if compare(end, run.time) > 0:
+        run.move_to(end)
+        happening = run.open_happening()
+        run.cascade(happening)
+        run.close(happening)
+
+
+def validate(task: ir.Task, plan: Plan, max_cascade: int = MAX_CASCADE) -> ValidationReport:
+    """Simulate the whole plan and check the goal at its end time."""
+    return simulate(task, plan, check_goal=True, max_cascade=max_cascade)
+
+
+def state_at(task: ir.Task, report: ValidationReport, time: Num) -> State:
+    """The exact state at ``time`` on the simulated trajectory (after any happening there)."""
+    before = [h for h in report.happenings if compare(h.time, time) <= 0]
+    if not before:
+        raise ValueError(f"time {time} is before the start of the trace")
+    last = before[-1]
+    if compare(last.time, time) == 0:
+        return last.state
+    rates = settle_rates(task, last.processes)
+    traj = trajectories(rates, last.state.values)
+    return last.state.with_values(advance(traj, last.state.values, _add(time, -last.time)))
+
+
+def settle_rates(task: ir.Task, active: tuple[str, ...]) -> dict[str, Any]:
+    from .flows import active_rates
+
+    return active_rates(p for p in task.processes if p.name in active)
