@@ -53,3 +53,32 @@ def test_console_script_runs_without_traceback(tmp_path):
     )
     assert run.returncode == ExitCode.INPUT_ERROR
     assert "Traceback" not in run.stderr and "missing type after '-'" in run.stderr
+
+
+VALIDATOR = FIXTURES / "validator"
+
+
+def test_validate_exit_codes(capsys):
+    args = [str(VALIDATOR / "tank-domain.pddl"), str(VALIDATOR / "tank-problem.pddl")]
+    assert main(["validate", *args, str(VALIDATOR / "tank-valid.plan")]) == ExitCode.OK
+    assert "Plan valid" in capsys.readouterr().out
+    assert main(["validate", *args, str(VALIDATOR / "tank-overflow.plan")]) == ExitCode.PLAN_INVALID
+    out = capsys.readouterr().out
+    assert "Plan INVALID" in out and "precondition of (close) fails" in out
+
+
+def test_validate_json_reports_the_trace(capsys):
+    import json
+
+    args = [str(VALIDATOR / "tank-domain.pddl"), str(VALIDATOR / "tank-problem.pddl")]
+    assert main(["validate", "--json", *args, str(VALIDATOR / "tank-valid.plan")]) == ExitCode.OK
+    data = json.loads(capsys.readouterr().out)
+    assert data["status"] == "valid" and data["failure"] is None and data["trace"]
+
+
+def test_validate_bad_plan_file_is_an_input_error(tmp_path, capsys):
+    bad = tmp_path / "bad.plan"
+    bad.write_text("0.0: (open\n")
+    args = [str(VALIDATOR / "tank-domain.pddl"), str(VALIDATOR / "tank-problem.pddl")]
+    assert main(["validate", *args, str(bad)]) == ExitCode.INPUT_ERROR
+    assert f"{bad}:1:" in capsys.readouterr().err

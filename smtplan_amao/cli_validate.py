@@ -1,0 +1,45 @@
+"""``smtplan-amao validate``: exact simulation of a plan, our own semantics."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+from .errors import ExitCode
+from .pipeline import load_task, timed
+from .plan import read_plan
+from .validate import validate as validate_plan
+
+
+@click.command("validate")
+@click.argument("domain", type=click.Path(dir_okay=False))
+@click.argument("problem", type=click.Path(dir_okay=False))
+@click.argument("plan_file", metavar="PLAN", type=click.Path(dir_okay=False))
+@click.option("--json", "as_json", is_flag=True, help="Print the report (with the trace) as JSON.")
+@click.option("-v", "--verbose", is_flag=True, help="Print the time of every pass.")
+@click.pass_context
+def validate(
+    ctx: click.Context, domain: str, problem: str, plan_file: str, as_json: bool, verbose: bool
+) -> None:
+    """Validate PLAN (our format, ENHSP's or JSON) for DOMAIN and PROBLEM.
+
+    Exit 0 when the plan is valid, 1 with the first violation when it is not.
+    """
+    from .cli import print_warnings
+
+    warnings: list = []
+    timings: dict[str, float] = {}
+    task = load_task(domain, problem, warnings, timings)
+    print_warnings(warnings)
+    with timed(timings, "read plan"):
+        plan = read_plan(plan_file)
+    with timed(timings, "validate"):
+        report = validate_plan(task, plan)
+    if as_json:
+        click.echo(json.dumps(report.to_json(), indent=2))
+    else:
+        click.echo(report.describe())
+    if verbose:
+        click.echo("passes: " + ", ".join(f"{k} {v:.3f}s" for k, v in timings.items()), err=True)
+    ctx.exit(ExitCode.OK if report.valid else ExitCode.PLAN_INVALID)
