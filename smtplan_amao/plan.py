@@ -114,9 +114,10 @@ def _read_line(raw: str, number: int, plan: Plan, waits: list[Fraction], lenient
             )
         return True
     match = _LINE.match(stripped)
-    if match is None or not match.group("time"):
+    if match is None or not _TIME.match(match.group("time")):
         if lenient:
             return False
+    if match is None or not match.group("time"):
         raise _error(
             "expected a plan step", plan.source, number, col, "'TIME: (action args)'", stripped
         )

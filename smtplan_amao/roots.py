@@ -53,7 +53,7 @@ def exact_sign(x: Num) -> int:
         return (x > 0) - (x < 0)
     x = sympy.sympify(x)
     if x.is_Rational:
-        return (x > 0) - (x < 0)
+        return (x.p > 0) - (x.p < 0)
     if x.is_zero is None:
         mp = sympy.minimal_polynomial(x, sympy.Symbol("z"))
         if mp.as_poly().degree() == 1 and mp.as_poly().TC() == 0:

@@ -1,0 +1,112 @@
+"""Exact root isolation and exact signs: rationals stay Fraction, irrationals exact."""
+
+from fractions import Fraction
+
+import pytest
+import sympy
+
+from smtplan_amao.errors import UnsupportedFeature
+from smtplan_amao.roots import (
+    compare,
+    exact_sign,
+    normalize,
+    real_roots,
+    roots_in,
+    sign_after,
+)
+
+F = Fraction
+
+
+def test_linear_root_is_exact_fraction():
+    (root,) = real_roots([F(-1), F(3)])
+    assert root == F(1, 3) and isinstance(root, Fraction)
+
+
+def test_rational_quadratic_fast_path():
+    roots = real_roots([F(-1, 4), F(0), F(1)])  # tau^2 - 1/4
+    assert roots == [F(-1, 2), F(1, 2)] and all(isinstance(r, Fraction) for r in roots)
+
+
+def test_double_root_once():
+    assert real_roots([F(1), F(-2), F(1)]) == [F(1)]
+
+
+def test_no_real_roots():
+    assert real_roots([F(1), F(0), F(1)]) == []
+    assert real_roots([F(5)]) == [] and real_roots([]) == []
+
+
+def test_irrational_quadratic_is_exact_sqrt():
+    roots = real_roots([F(-2), F(0), F(1)])
+    expected = [-sympy.sqrt(2), sympy.sqrt(2)]
+    assert [sympy.simplify(r - s) for r, s in zip(roots, expected, strict=True)] == [0, 0]
+    assert not isinstance(roots[1], Fraction)
+
+
+def test_cubic_irrational_root_exact():
+    (root,) = real_roots([F(-2), F(0), F(0), F(1)])  # tau^3 = 2
+    assert sympy.simplify(root**3 - 2) == 0
+    assert compare(root, F(125, 100)) > 0 and compare(root, F(126, 100)) < 0
+
+
+def test_cubic_with_rational_and_irrational_roots():
+    # (tau - 1/2)(tau^2 - 3) = tau^3 - tau^2/2 - 3 tau + 3/2
+    roots = real_roots([F(3, 2), F(-3), F(-1, 2), F(1)])
+    assert len(roots) == 3 and roots[1] == F(1, 2) and isinstance(roots[1], Fraction)
+    assert sympy.simplify(roots[2] - sympy.sqrt(3)) == 0
+
+
+def test_quadratic_with_irrational_coefficients():
+    s2 = sympy.sqrt(2)
+    roots = real_roots([normalize(-2 * s2), F(0), F(1)])  # tau^2 = 2 sqrt 2
+    assert len(roots) == 2 and sympy.simplify(roots[1] ** 4 - 8) == 0
+
+
+def test_degree_three_with_irrational_coefficients_unsupported():
+    with pytest.raises(UnsupportedFeature, match="degree > 2"):
+        real_roots([sympy.sqrt(2), F(0), F(0), F(1)])
+
+
+def test_exact_sign_decides_hidden_zero():
+    hidden = sympy.sqrt(2) * sympy.sqrt(3) - sympy.sqrt(6)
+    assert exact_sign(hidden) == 0
+    nested = sympy.sqrt(3 + 2 * sympy.sqrt(2)) - 1 - sympy.sqrt(2)
+    assert exact_sign(nested) == 0
+
+
+def test_exact_sign_close_to_zero():
+    tiny = sympy.sqrt(2) - F(141421356237, 100000000000)
+    assert exact_sign(tiny) == 1
+    assert exact_sign(-tiny) == -1
+    assert exact_sign(F(-1, 10**30)) == -1
+
+
+def test_roots_in_half_open_interval():
+    poly = [F(-1), F(0), F(1)]  # roots -1, 1
+    assert roots_in(poly, F(0), F(1)) == [F(1)]
+    assert roots_in(poly, F(1), F(5)) == []
+    assert roots_in(poly, F(-5), None) == [F(-1), F(1)]
+
+
+def test_sign_after_uses_first_nonzero_derivative():
+    # (tau - 1)^2 touches zero at 1 and stays positive
+    assert sign_after([F(1), F(-2), F(1)], F(1)) == 1
+    # -(tau - 1)^3 crosses zero downwards
+    assert sign_after([F(1), F(-3), F(3), F(-1)], F(1)) == -1
+    assert sign_after([F(0)], F(3)) == 0
+
+
+def test_normalize_turns_rational_sympy_into_fraction():
+    value = normalize((sympy.sqrt(2) + 1) * (sympy.sqrt(2) - 1))
+    assert value == 1 and isinstance(value, Fraction)
+    with pytest.raises(TypeError):
+        normalize(0.5)
+
+
+def test_exact_sign_of_crootof_against_radical():
+    z = sympy.Symbol("z")
+    radical = sympy.sqrt(2) + sympy.cbrt(3)
+    poly = sympy.minimal_polynomial(radical, z)
+    assert exact_sign(sympy.CRootOf(poly, 1) - radical) == 0
+    assert exact_sign(sympy.CRootOf(poly, 0) - radical) == -1
