@@ -93,9 +93,29 @@ def next_change(task: ir.Task, state: State, dyn: Dynamics, horizon: Num) -> Num
     return None
 
 
+def maybe(cond: ir.Condition, state: State) -> bool | None:
+    """Three-valued truth with every comparison unknown (None): the Boolean part only."""
+    if isinstance(cond, ir.Truth):
+        return cond.value
+    if isinstance(cond, ir.Atom):
+        return cond.name in state.true
+    if isinstance(cond, ir.Not):
+        inner = maybe(cond.item, state)
+        return None if inner is None else not inner
+    if isinstance(cond, (ir.And, ir.Or)):
+        parts = [maybe(c, state) for c in cond.items]
+        decisive = isinstance(cond, ir.Or)  # the value that decides the connective
+        if decisive in parts:
+            return decisive
+        return None if None in parts else not decisive
+    return None
+
+
 def _candidates(task: ir.Task, state: State, traj: dict[str, UPoly], horizon: Num) -> list[Num]:
+    """Roots of the comparisons that can still matter (Boolean part undecided)."""
     conditions = [e.precondition for e in task.events] + [p.precondition for p in task.processes]
-    exprs = {c.expr for cond in conditions for c in compares_in(cond)}
+    live = [cond for cond in conditions if maybe(cond, state) is None]
+    exprs = {c.expr for cond in live for c in compares_in(cond)}
     moving = set(traj)
     found: list[Num] = []
     for expr in exprs:
@@ -118,10 +138,10 @@ def _sort_distinct(values: list[Num]) -> list[Num]:
 
 
 def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
-    if any(event_enabled(e, state, dyn) for e in task.events):
+    events = [e for e in task.events if maybe(e.precondition, state) is None]
+    if any(event_enabled(e, state, dyn) for e in events):
         return True
     sign_of = right_signs(state, dyn.rates)
     active = set(dyn.active)
-    return any(
-        (p.name in active) != holds_with(p.precondition, state, sign_of) for p in task.processes
-    )
+    procs = [p for p in task.processes if maybe(p.precondition, state) is None]
+    return any((p.name in active) != holds_with(p.precondition, state, sign_of) for p in procs)

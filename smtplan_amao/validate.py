@@ -48,7 +48,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
-from . import ir
+from . import ir, simstep
 from .evaluate import (
     EffectConflict,
     State,
@@ -59,10 +59,10 @@ from .evaluate import (
     initial_state,
     show_condition,
 )
-from .flows import advance, trajectories
+from .flows import active_rates, advance, trajectories
 from .plan import Plan, PlanStep, format_time, plan_to_json
-from .roots import Num, compare, to_float
-from .simstep import Dynamics, event_enabled, next_change, settle
+from .roots import Num, compare, normalize, to_float
+from .simstep import Dynamics, event_enabled, settle
 
 MAX_CASCADE = 100
 MAX_HAPPENINGS = 10_000
@@ -75,6 +75,7 @@ class Happening:
     events: list[str] = field(default_factory=list)
     processes: tuple[str, ...] = ()  # active after the happening
     state: State = field(default_factory=State)
+    order: list[str] = field(default_factory=list)  # "action (a)" / "event (e)" as applied
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -83,6 +84,7 @@ class Happening:
             "actions": self.actions,
             "events": self.events,
             "processes": list(self.processes),
+            "order": self.order,
             "state": self.state.to_json(),
         }
 
@@ -192,6 +194,7 @@ class _Run:
                 raise self.fail("livelock", f"event {again[0]} is still enabled after firing")
             self.state = self._apply([x for e in fired for x in e.effects])
             happening.events.extend(e.name for e in fired)
+            happening.order.extend(f"event {e.name}" for e in fired)
             previous = {e.name for e in fired}
         raise self.fail("livelock", f"event cascade deeper than {self.max_cascade} levels")
 
@@ -219,6 +222,7 @@ class _Run:
             )
         self.state = self._apply(list(action.effects))
         happening.actions.append(step.action)
+        happening.order.append(f"action {step.action}")
         self.cascade(happening)
 
     def move_to(self, target: Num) -> None:
@@ -227,7 +231,7 @@ class _Run:
             if len(self.trace) > MAX_HAPPENINGS:
                 raise self.fail("zeno", f"more than {MAX_HAPPENINGS} happenings")
             horizon = target - self.time
-            change = next_change(self.task, self.state, self.dyn, horizon)
+            change = simstep.next_change(self.task, self.state, self.dyn, horizon)
             tau = horizon if change is None else change
             traj = trajectories(self.dyn.rates, self.state.values)
             self.state = self.state.with_values(advance(traj, self.state.values, tau))
@@ -239,8 +243,6 @@ class _Run:
 
 
 def _add(a: Num, b: Num) -> Num:
-    from .roots import normalize
-
     return normalize(a + b)
 
 
@@ -301,12 +303,6 @@ def state_at(task: ir.Task, report: ValidationReport, time: Num) -> State:
     last = before[-1]
     if compare(last.time, time) == 0:
         return last.state
-    rates = settle_rates(task, last.processes)
+    rates = active_rates(p for p in task.processes if p.name in last.processes)
     traj = trajectories(rates, last.state.values)
     return last.state.with_values(advance(traj, last.state.values, _add(time, -last.time)))
-
-
-def settle_rates(task: ir.Task, active: tuple[str, ...]) -> dict[str, Any]:
-    from .flows import active_rates
-
-    return active_rates(p for p in task.processes if p.name in active)
