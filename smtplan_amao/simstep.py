@@ -9,14 +9,15 @@ root of a comparison along the trajectory at which either changes.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from . import ir
 from .evaluate import State, compares_in, holds, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, trajectories
 from .poly import Poly
-from .roots import Num, compare, exact_sign, roots_in
+from .roots import Num, compare, exact_sign, normalize, roots_in
 
 MAX_SETTLE = 10
 
@@ -145,3 +146,21 @@ def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
     active = set(dyn.active)
     procs = [p for p in task.processes if maybe(p.precondition, state) is None]
     return any((p.name in active) != holds_with(p.precondition, state, sign_of) for p in procs)
+
+
+def state_at(task: ir.Task, happenings: Sequence[Any], time: Num) -> State:
+    """The exact state at ``time`` given a trace (``.time``, ``.state``, ``.processes``).
+
+    At a happening's time the state after it is returned; between happenings the
+    state after the previous one flows under the processes active after it.
+    """
+    before = [h for h in happenings if compare(h.time, time) <= 0]
+    if not before:
+        raise ValueError(f"time {time} is before the start of the trace")
+    last = before[-1]
+    if compare(last.time, time) == 0:
+        return last.state
+    names = set(last.processes)
+    rates = active_rates(p for p in task.processes if p.name in names)
+    traj = trajectories(rates, last.state.values)
+    return last.state.with_values(advance(traj, last.state.values, normalize(time - last.time)))

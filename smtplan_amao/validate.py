@@ -59,7 +59,7 @@ from .evaluate import (
     initial_state,
     show_condition,
 )
-from .flows import active_rates, advance, trajectories
+from .flows import advance, trajectories
 from .plan import Plan, PlanStep, format_time, plan_to_json
 from .roots import Num, compare, normalize, to_float
 from .simstep import Dynamics, event_enabled, settle
@@ -297,12 +297,9 @@ def validate(task: ir.Task, plan: Plan, max_cascade: int = MAX_CASCADE) -> Valid
 
 def state_at(task: ir.Task, report: ValidationReport, time: Num) -> State:
     """The exact state at ``time`` on the simulated trajectory (after any happening there)."""
-    before = [h for h in report.happenings if compare(h.time, time) <= 0]
-    if not before:
-        raise ValueError(f"time {time} is before the start of the trace")
-    last = before[-1]
-    if compare(last.time, time) == 0:
-        return last.state
-    rates = active_rates(p for p in task.processes if p.name in last.processes)
-    traj = trajectories(rates, last.state.values)
-    return last.state.with_values(advance(traj, last.state.values, _add(time, -last.time)))
+    return simstep.state_at(task, report.happenings, time)
+
+
+def sample(task: ir.Task, report: ValidationReport, times: list[Num]) -> list[State]:
+    """Exact states at the given times (for trajectories and plots)."""
+    return [simstep.state_at(task, report.happenings, t) for t in times]

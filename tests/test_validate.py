@@ -256,3 +256,21 @@ def test_failed_report_json():
 def test_plan_step_order_within_instant_from_code():
     plan = Plan([PlanStep(Fraction(0), "(fly)")])
     assert validate(make_task(), plan).failure.happening == 0
+
+
+def test_amao_original_formulation_gravity_boolean_effect_and_wrap():
+    task, report = run("amao-mini", "amao-mini", "amao-mini-valid")
+    assert report.valid, report.describe()
+    stop = report.happenings[1]
+    assert stop.time == 4 and stop.processes == ("(gravity-increase l2)",)
+    assert "(increasing_angle-gravity l2)" in stop.state.true
+    assert report.happenings[2].time == 344
+    assert report.happenings[2].order == ["event (back-to-zero l2 zaxes)"]
+    assert state_at(task, report, Fraction(2)).values["(angle l2 zaxes)"] == 180
+
+
+def test_amao_original_formulation_goal_before_wrap():
+    _, report = run("amao-mini", "amao-mini", "amao-mini-short")
+    assert not report.valid
+    assert report.failure.condition == "(= (angle l2 zaxes) 0)"
+    assert report.final_state.values["(angle l2 zaxes)"] == Fraction(1439, 4)
