@@ -1,0 +1,117 @@
+"""The pysmt back end: the solver-agnostic path (same vocabulary as the z3 back end).
+
+Terms are built with pysmt's formula manager in a private environment, so two
+planners in one process never share state; the solver is any pysmt solver name
+(only ``z3`` is installed here, so verdicts come through a different API).
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from fractions import Fraction
+from typing import Any
+
+from pysmt.environment import Environment
+from pysmt.smtlib.script import smtlibscript_from_formula
+from pysmt.typing import BOOL, REAL
+
+Term = Any
+
+
+class PysmtBackend:
+    name = "pysmt"
+
+    def __init__(self, solver_name: str = "z3") -> None:
+        self.env = Environment()
+        self.mgr = self.env.formula_manager
+        self.solver_name = solver_name
+        self.solver = self.env.factory.Solver(name=solver_name, logic=None)
+        self.assertions: list[Term] = []
+        self.true = self.mgr.TRUE()
+        self.false = self.mgr.FALSE()
+
+    def real(self, name: str) -> Term:
+        return self.mgr.Symbol(name, REAL)
+
+    def boolean(self, name: str) -> Term:
+        return self.mgr.Symbol(name, BOOL)
+
+    def num(self, value: Fraction | int) -> Term:
+        return self.mgr.Real(Fraction(value))
+
+    def add(self, items: Sequence[Term]) -> Term:
+        if not items:
+            return self.num(0)
+        return items[0] if len(items) == 1 else self.mgr.Plus(list(items))
+
+    def mul(self, items: Sequence[Term]) -> Term:
+        if not items:
+            return self.num(1)
+        return items[0] if len(items) == 1 else self.mgr.Times(list(items))
+
+    def ite(self, cond: Term, then: Term, other: Term) -> Term:
+        return self.mgr.Ite(cond, then, other)
+
+    def and_(self, items: Sequence[Term]) -> Term:
+        return self.mgr.And(list(items))
+
+    def or_(self, items: Sequence[Term]) -> Term:
+        return self.mgr.Or(list(items))
+
+    def not_(self, item: Term) -> Term:
+        return self.mgr.Not(item)
+
+    def implies(self, a: Term, b: Term) -> Term:
+        return self.mgr.Implies(a, b)
+
+    def iff(self, a: Term, b: Term) -> Term:
+        return self.mgr.Iff(a, b) if a.get_type() == BOOL else self.mgr.Equals(a, b)
+
+    def cmp(self, op: str, a: Term, b: Term) -> Term:
+        m = self.mgr
+        table = {"<": m.LT, "<=": m.LE, "=": m.Equals, ">=": m.GE, ">": m.GT}
+        if op in table:
+            return table[op](a, b)
+        return m.Not(m.Equals(a, b))
+
+    def constrain(self, term: Term) -> None:
+        self.assertions.append(term)
+        self.solver.add_assertion(term)
+
+    def reset(self) -> None:
+        self.solver = self.env.factory.Solver(name=self.solver_name, logic=None)
+        self.assertions = []
+
+    def check(self, assumptions: Sequence[Term], timeout_s: float | None) -> str:
+        native = getattr(self.solver, "z3", None)
+        if timeout_s is not None and native is not None:
+            native.set("timeout", max(1, int(timeout_s * 1000)))
+        try:
+            result = self.solver.solve(list(assumptions))
+        except Exception:  # pysmt raises SolverReturnedUnknownResultError on timeouts
+            return "unknown"
+        return "sat" if result else "unsat"
+
+    def value(self, term: Term) -> Fraction | float | bool:
+        """Exact value in the last model: Fraction for rationals, float if irrational."""
+        try:
+            val = self.solver.get_value(term).constant_value()
+            return val if isinstance(val, bool) else Fraction(val)
+        except Exception:  # an algebraic value pysmt cannot convert: ask z3 directly
+            import z3
+
+            native = self.solver.z3.model().eval(self.solver.converter.convert(term), True)
+            guess = Fraction(native.approx(40).as_fraction()).limit_denominator(10**15)
+            exact = z3.simplify(native == z3.RealVal(str(guess), native.ctx))
+            return guess if z3.is_true(exact) else float(native.approx(20).as_fraction())
+
+    def to_smt2(self, assumptions: Sequence[Term]) -> str:
+        formula = self.mgr.And(list(self.assertions) + list(assumptions))
+        buf = io.StringIO()
+        smtlibscript_from_formula(formula).serialize(buf, daggify=True)
+        return buf.getvalue()
+
+    def size(self) -> tuple[int, int]:
+        formula = self.mgr.And(list(self.assertions))
+        return len(formula.get_free_variables()), len(self.assertions)

@@ -1,0 +1,69 @@
+"""Iterative deepening over the number of happenings.
+
+One encoder grows layer by layer; at bound ``n`` the solver is asked for the goal under
+the assumption ``end_n``. With ``incremental`` the same solver keeps every layer;
+otherwise a fresh solver receives the whole formula at each bound.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .encode_happening import HappeningEncoder
+
+
+@dataclass
+class BoundRecord:
+    bound: int
+    result: str  # sat, unsat, unknown
+    encode_s: float
+    solve_s: float
+    variables: int = 0
+    assertions: int = 0
+
+
+@dataclass
+class SearchResult:
+    status: str  # sat, unsat (no plan within bound-max), unknown (out of time)
+    bound: int | None
+    records: list[BoundRecord] = field(default_factory=list)
+
+
+def deepen(
+    enc: HappeningEncoder,
+    bounds: range,
+    deadline: float | None,
+    emit_dir: Path | None = None,
+    on_bound: Callable[[BoundRecord], None] | None = None,
+    measure: bool = False,
+) -> SearchResult:
+    """Check bounds in order; the first satisfiable one wins (its model stays loaded)."""
+    result = SearchResult("unsat", None)
+    for n in bounds:
+        start = time.perf_counter()
+        while len(enc.happenings) <= n:
+            enc.extend()
+        lit = enc.end_literal(n)
+        if not enc.config.incremental:
+            enc.b.reset()
+            for term in enc.constraints:
+                enc.b.constrain(term)
+        if emit_dir is not None:
+            emit_dir.mkdir(parents=True, exist_ok=True)
+            (emit_dir / f"bound-{n:03d}.smt2").write_text(enc.b.to_smt2([lit]))
+        encoded = time.perf_counter()
+        remaining = None if deadline is None else max(0.001, deadline - time.time())
+        answer = enc.b.check([lit], remaining)
+        record = BoundRecord(n, answer, encoded - start, time.perf_counter() - encoded)
+        if measure:
+            record.variables, record.assertions = enc.b.size()
+        result.records.append(record)
+        if on_bound is not None:
+            on_bound(record)
+        if answer != "unsat":
+            result.status, result.bound = answer, n
+            return result
+    return result

@@ -1,0 +1,121 @@
+"""Cone of influence: keep only the atoms, fluents and operators that can matter to the goal.
+
+A variable is relevant when the goal reads it, or when an operator that writes a
+relevant variable reads it (in its precondition, an effect's expression or condition,
+or a rate). Operators that write no relevant variable are dropped, and effects on
+irrelevant variables are stripped. The validator still simulates the whole task; the
+dropped parts cannot change anything the kept parts read.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from . import ir
+
+Operator = ir.GroundAction | ir.GroundEvent | ir.GroundProcess
+
+
+def cond_vars(cond: ir.Condition) -> set[str]:
+    if isinstance(cond, ir.Atom):
+        return {cond.name}
+    if isinstance(cond, ir.Compare):
+        return set(cond.expr.variables())
+    if isinstance(cond, ir.Not):
+        return cond_vars(cond.item)
+    if isinstance(cond, (ir.And, ir.Or)):
+        return set().union(*(cond_vars(c) for c in cond.items))
+    return set()
+
+
+def effect_writes(effects: tuple[ir.Effect, ...]) -> set[str]:
+    out: set[str] = set()
+    for eff in effects:
+        if isinstance(eff, ir.BoolEffect):
+            out.add(eff.atom)
+        elif isinstance(eff, ir.NumericEffect):
+            out.add(eff.fluent)
+        else:
+            out |= effect_writes(eff.effects)
+    return out
+
+
+def effect_reads(effects: tuple[ir.Effect, ...]) -> set[str]:
+    out: set[str] = set()
+    for eff in effects:
+        if isinstance(eff, ir.NumericEffect):
+            out |= set(eff.expr.variables())
+            if eff.op != "assign":
+                out.add(eff.fluent)
+        elif isinstance(eff, ir.ConditionalEffect):
+            out |= cond_vars(eff.condition) | effect_reads(eff.effects)
+    return out
+
+
+def writes(op: Operator) -> set[str]:
+    out = effect_writes(op.effects)
+    if isinstance(op, ir.GroundProcess):
+        out |= {r.fluent for r in op.rates}
+    return out
+
+
+def reads(op: Operator) -> set[str]:
+    out = cond_vars(op.precondition) | effect_reads(op.effects)
+    if isinstance(op, ir.GroundProcess):
+        out |= {v for r in op.rates for v in r.rate.variables()}
+    return out
+
+
+def relevant_vars(task: ir.Task) -> set[str]:
+    ops: list[Operator] = [*task.actions, *task.events, *task.processes]
+    relevant = cond_vars(task.goal)
+    changed = True
+    while changed:
+        changed = False
+        for op in ops:
+            if writes(op) & relevant and not reads(op) <= relevant:
+                relevant |= reads(op)
+                changed = True
+    return relevant
+
+
+def _strip(effects: tuple[ir.Effect, ...], keep: set[str]) -> tuple[ir.Effect, ...]:
+    out: list[ir.Effect] = []
+    for eff in effects:
+        if isinstance(eff, ir.ConditionalEffect):
+            inner = _strip(eff.effects, keep)
+            if inner:
+                out.append(replace(eff, effects=inner))
+        elif (eff.atom if isinstance(eff, ir.BoolEffect) else eff.fluent) in keep:
+            out.append(eff)
+    return tuple(out)
+
+
+def cone_of_influence(task: ir.Task) -> ir.Task:
+    """The task restricted to what can matter to the goal."""
+    keep = relevant_vars(task)
+    actions = tuple(
+        replace(a, effects=_strip(a.effects, keep)) for a in task.actions if writes(a) & keep
+    )
+    events = tuple(  # an event reading only kept variables may still livelock: keep it
+        replace(e, effects=_strip(e.effects, keep))
+        for e in task.events
+        if writes(e) & keep or cond_vars(e.precondition) <= keep
+    )
+    processes = tuple(
+        replace(
+            p,
+            rates=tuple(r for r in p.rates if r.fluent in keep),
+            effects=_strip(p.effects, keep),
+        )
+        for p in task.processes
+        if writes(p) & keep
+    )
+    return replace(
+        task,
+        atoms=tuple(a for a in task.atoms if a in keep),
+        fluents=tuple(f for f in task.fluents if f in keep),
+        actions=actions,
+        events=events,
+        processes=processes,
+    )

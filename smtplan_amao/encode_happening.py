@@ -1,0 +1,237 @@
+"""The happening-bounded encoding, built layer by layer for incremental deepening.
+
+Happening ``i`` (time ``t_i``, ``t_0 = 0 <= t_1 <= ...``) is a chain of symbolic states,
+exactly the validator's order: the state reached by the flow, a cascade of forced
+events, then per action slot an optional action followed by a cascade. Its last state
+``out_i`` starts interval ``i``, on which process ``p`` is active (``act_i[p]``) iff its
+precondition holds just after ``t_i`` (right limits under the interval's own flow). The
+values at ``t_{i+1}`` are the closed-form trajectories (:mod:`encode_flows`) at
+``d_i = t_{i+1} - t_i``; zero-crossing constraints keep every relevant comparison from
+changing sign strictly inside the interval. The goal is asked of ``out_n`` under the
+assumption literal ``end_n``. See ``encodings/README.md`` for the switches.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from . import ir
+from .backend_registry import Backend
+from .encode_cone import cond_vars, cone_of_influence, effect_writes, reads
+from .encode_effects import apply_guarded
+from .encode_flows import act_symbol, vector_field
+from .encode_terms import Conditions, Motion, SymState, smt_name
+from .encode_zero import ZeroCrossing
+from .encoding_config import EncodingConfig
+from .evaluate import compares_in
+
+Term = Any
+
+
+@dataclass
+class HappeningVars:
+    time: Term
+    state_in: SymState
+    state_out: SymState | None = None
+    acts: dict[str, Term] = field(default_factory=dict)
+    slots: list[list[tuple[str, Term]]] = field(default_factory=list)  # (action, do-var)
+    fired: list[tuple[str, Term]] = field(default_factory=list)  # (event, fire-var)
+    end: Term | None = None  # the assumption literal "this is the last happening"
+
+
+class HappeningEncoder:
+    def __init__(self, task: ir.Task, config: EncodingConfig, backend: Backend) -> None:
+        self.original = task
+        self.task = cone_of_influence(task) if config.cone_of_influence else task
+        self.config, self.b = config, backend
+        self.conds = Conditions(backend, dict(task.static_values))
+        self.field = vector_field(self.task.processes)
+        self.zero = ZeroCrossing(self, self.task, self.field, config)
+        self.happenings: list[HappeningVars] = []
+        self.constraints: list[Term] = []
+        self.readers = self._readers()
+        self.action_writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))
+        self.derivs: dict = {}
+
+    # -- bookkeeping ------------------------------------------------------------
+    def require(self, term: Term) -> None:
+        self.constraints.append(term)
+        self.b.constrain(term)
+
+    def fresh(self, prefix: str) -> Any:
+        def make(name: str, expr: Term) -> Term:
+            is_num = name in self.task.fluents or name in self.task.init_values
+            var = (self.b.real if is_num else self.b.boolean)(smt_name(prefix, name))
+            self.require(self.b.iff(var, expr))
+            return var
+
+        return make
+
+    def _readers(self) -> dict[str, list[ir.GroundEvent]]:
+        out: dict[str, list[ir.GroundEvent]] = {}
+        for ev in self.task.events:
+            for var in sorted(reads(ev) | self._motion_reads(ev.precondition)):
+                out.setdefault(var, []).append(ev)
+        return out
+
+    def _motion_reads(self, cond: ir.Condition) -> set[str]:
+        return {v for f in cond_vars(cond) if f in self.field for v in self.field[f].variables()}
+
+    def initial_state(self) -> SymState:
+        b, t = self.b, self.task
+        values: dict[str, Term] = {a: (b.true if a in t.init_true else b.false) for a in t.atoms}
+        for f in t.fluents:
+            if f in t.init_values:
+                values[f] = b.num(t.init_values[f])
+        return SymState(values)
+
+    # -- happenings ---------------------------------------------------------------
+    def extend(self) -> int:
+        """Add the next happening (and the interval before it); return its index."""
+        i = len(self.happenings)
+        if i == 0:
+            hv = HappeningVars(self.b.num(0), self.initial_state())
+        else:
+            prev = self.happenings[i - 1]
+            time = self.b.real(smt_name("t", i))
+            op = "<=" if self.config.shared_time_points else "<"
+            self.require(self.b.cmp(op, prev.time, time))
+            hv = HappeningVars(time, self.zero.interval(i - 1, prev, time))
+        self.happenings.append(hv)
+        self._encode_happening(i, hv)
+        return i
+
+    def _encode_happening(self, i: int, hv: HappeningVars) -> None:
+        b, procs = self.b, self.task.processes
+        hv.acts = {act_symbol(p): b.boolean(smt_name("act", i, p.name)) for p in procs}
+        depth = self.config.max_taylor_degree
+        before = Motion(self.field, self._acts_before(i, hv), self.derivs, depth)
+        state = self._cascade(i, "c0", hv.state_in, before, list(self.task.events), hv)
+        motion = Motion(self.field, hv.acts, self.derivs, depth)
+        previous_used: Term | None = None
+        for k in range(self.config.actions_per_happening):
+            state, used = self._slot(i, k, state, hv)
+            if self.config.slot_symmetry and previous_used is not None:
+                self.require(b.implies(used, previous_used))
+            previous_used = used
+            last = k == self.config.actions_per_happening - 1
+            if self.config.cascade_between_actions or last:
+                cands = [e for v in sorted(self.action_writes) for e in self.readers.get(v, [])]
+                state = self._cascade(i, f"c{k + 1}", state, motion, _unique(cands), hv)
+        hv.state_out = state
+        self._define_acts(hv.acts, state, motion)
+
+    def _acts_before(self, i: int, hv: HappeningVars) -> dict[str, Term]:
+        """Activities settled at the state reached by the flow (before events and actions).
+
+        A process without numeric conditions keeps the activity of the interval before
+        (the flow changes no atom); the others get their own right-limit definition.
+        """
+        acts: dict[str, Term] = {}
+        fresh = []
+        for proc in self.task.processes:
+            sym = act_symbol(proc)
+            if i > 0 and not compares_in(proc.precondition):
+                acts[sym] = self.happenings[i - 1].acts[sym]
+            else:
+                acts[sym] = self.b.boolean(smt_name("pre", i, proc.name))
+                fresh.append(proc)
+        motion = Motion(self.field, acts, self.derivs, self.config.max_taylor_degree)
+        self._define_acts(acts, hv.state_in, motion, fresh)
+        return acts
+
+    def _define_acts(
+        self,
+        acts: dict[str, Term],
+        state: SymState,
+        motion: Motion,
+        procs: list[ir.GroundProcess] | None = None,
+    ) -> None:
+        """``act_p`` iff the precondition of ``p`` holds just after now, under ``motion``."""
+        for proc in self.task.processes if procs is None else procs:
+            right = self.conds.holds(proc.precondition, state, motion)
+            self.require(self.b.iff(acts[act_symbol(proc)], right))
+
+    def _slot(self, i: int, k: int, state: SymState, hv: HappeningVars) -> tuple[SymState, Term]:
+        b = self.b
+        dos = [(a.name, b.boolean(smt_name("do", i, k, a.name))) for a in self.task.actions]
+        hv.slots.append(dos)
+        seen: Term = b.false
+        for n, (_, var) in enumerate(dos):  # at most one action per slot (ladder)
+            if n:
+                self.require(b.implies(var, b.not_(seen)))
+            seen = b.or_([seen, var]) if n else var
+        for action, (_, var) in zip(self.task.actions, dos, strict=True):
+            self.require(b.implies(var, self.conds.holds(action.precondition, state)))
+        guarded = [(var, a.effects) for a, (_, var) in zip(self.task.actions, dos, strict=True)]
+        side: list[Term] = []
+        new = apply_guarded(self.conds, guarded, state, self.fresh(f"h{i}.a{k}"), side)
+        for term in side:
+            self.require(term)
+        return new, b.or_([v for _, v in dos])
+
+    def _cascade(
+        self,
+        i: int,
+        tag: str,
+        state: SymState,
+        motion: Motion,
+        candidates: list[ir.GroundEvent],
+        hv: HappeningVars,
+    ) -> SymState:
+        b = self.b
+        state = self._process_effects(i, tag, state, motion)
+        for proc in self.task.processes:
+            for var in sorted(effect_writes(proc.effects)):
+                candidates = _unique([*candidates, *self.readers.get(var, [])])
+        for level in range(self.config.cascade_depth):
+            if not candidates:
+                return state
+            fires = [(e, b.boolean(smt_name("fire", i, tag, level, e.name))) for e in candidates]
+            for ev, var in fires:
+                self.require(b.iff(var, self.conds.enabled(ev.precondition, state, motion)))
+            hv.fired.extend((ev.name, var) for ev, var in fires)
+            side: list[Term] = []
+            guarded = [(var, ev.effects) for ev, var in fires]
+            new = apply_guarded(self.conds, guarded, state, self.fresh(f"h{i}.{tag}.{level}"), side)
+            for term in side:
+                self.require(term)
+            for ev, var in fires:  # livelock: still enabled right after firing
+                self.require(
+                    b.implies(var, b.not_(self.conds.enabled(ev.precondition, new, motion)))
+                )
+            written = set().union(*(effect_writes(ev.effects) for ev in candidates))
+            candidates = _unique([e for v in sorted(written) for e in self.readers.get(v, [])])
+            state = new
+        for ev in candidates:  # the fixpoint is reached within the depth
+            self.require(b.not_(self.conds.enabled(ev.precondition, state, motion)))
+        return state
+
+    def _process_effects(self, i: int, tag: str, state: SymState, motion: Motion) -> SymState:
+        procs = [p for p in self.task.processes if p.effects]
+        if not procs:
+            return state
+        guarded = [(motion.acts[act_symbol(p)], p.effects) for p in procs]
+        side: list[Term] = []
+        new = apply_guarded(self.conds, guarded, state, self.fresh(f"h{i}.{tag}.p"), side)
+        for term in side:
+            self.require(term)
+        return new
+
+    # -- goal ---------------------------------------------------------------------
+    def end_literal(self, n: int) -> Term:
+        """A literal that, assumed, makes happening ``n`` the last one and asks the goal."""
+        hv = self.happenings[n]
+        if hv.end is None:
+            hv.end = self.b.boolean(smt_name("end", n))
+            assert hv.state_out is not None
+            self.require(self.b.implies(hv.end, self.conds.holds(self.task.goal, hv.state_out)))
+        return hv.end
+
+
+def _unique(events: list[ir.GroundEvent]) -> list[ir.GroundEvent]:
+    seen: dict[str, ir.GroundEvent] = {}
+    for ev in events:
+        seen.setdefault(ev.name, ev)
+    return list(seen.values())

@@ -1,0 +1,161 @@
+"""Solver terms for polynomials, conditions and effects over one symbolic state.
+
+A :class:`SymState` maps every atom and fluent to a back-end term. Conditions are read
+in two ways, as the validator reads them (:mod:`smtplan_amao.validate`):
+
+* ``exact``: each comparison ``p OP 0`` with the value of ``p`` now;
+* ``right``: the truth on ``(t, t + eps)`` under the flow of the interval that starts
+  here: a comparison whose value is zero takes the sign of its first non-zero time
+  derivative (Lie derivatives along the vector field, with the interval's activities).
+
+An event is enabled when its precondition holds ``exact`` or ``right``; a process is
+active on an interval when its precondition holds ``right`` at the interval's start.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from . import ir
+from .backend_registry import Backend
+from .encode_flows import ACT, TAU, lie_derivative
+from .poly import Poly
+
+Term = Any
+
+
+def smt_name(*parts: object) -> str:
+    """A simple SMT-LIB symbol: ``h3.c0.1.angle_l1_v``."""
+    return ".".join(re.sub(r"[^A-Za-z0-9_\-]+", "_", str(p)).strip("_") for p in parts)
+
+
+@dataclass
+class SymState:
+    values: dict[str, Term]
+    memo: dict[Any, Term] = field(default_factory=dict)
+
+    def derive(self, changed: dict[str, Term]) -> SymState:
+        return SymState({**self.values, **changed})
+
+
+@dataclass
+class Motion:
+    """The flow used for right limits: the vector field and the activity terms."""
+
+    field: dict[str, Poly]
+    acts: dict[str, Term]  # act symbol -> Boolean term
+    derivatives: dict[Poly, list[Poly]]
+    depth: int
+
+    def chain(self, poly: Poly) -> list[Poly]:
+        """``[D(p), D^2(p), ...]`` up to the first zero (at most ``depth`` long)."""
+        if poly not in self.derivatives:
+            out: list[Poly] = []
+            cur = poly
+            for _ in range(self.depth):
+                cur = lie_derivative(cur, self.field)
+                if not cur.terms:
+                    break
+                out.append(cur)
+            self.derivatives[poly] = out
+        return self.derivatives[poly]
+
+
+def poly_term(b: Backend, poly: Poly, lookup: Callable[[str], Term], acts: dict[str, Term]) -> Term:
+    """Sum of monomials; monomials with activity symbols are grouped under one ite."""
+    groups: dict[tuple[str, ...], list[Term]] = {}
+    for mono, coeff in poly.terms.items():
+        guard = tuple(v for v, _ in mono if v.startswith(ACT))
+        factors = [] if coeff == 1 else [b.num(coeff)]
+        for var, exp in mono:
+            if not var.startswith(ACT):
+                factors.extend([lookup(var)] * exp)
+        groups.setdefault(guard, []).append(b.mul(factors) if factors else b.num(1))
+    parts = []
+    for guard, items in groups.items():
+        total = b.add(items)
+        parts.append(
+            total if not guard else b.ite(b.and_([acts[g] for g in guard]), total, b.num(0))
+        )
+    return b.add(parts) if parts else b.num(0)
+
+
+class Conditions:
+    """Condition and effect terms over symbolic states for one task and back end."""
+
+    def __init__(self, b: Backend, static: dict[str, Fraction]) -> None:
+        self.b = b
+        self.static = static
+
+    def lookup(self, state: SymState, tau: Term | None = None) -> Callable[[str], Term]:
+        def get(name: str) -> Term:
+            if name == TAU:
+                return tau
+            if name in state.values:
+                return state.values[name]
+            if name in self.static:
+                return self.b.num(self.static[name])
+            raise KeyError(name)
+
+        return get
+
+    def value(self, poly: Poly, state: SymState, motion: Motion | None = None) -> Term:
+        key = (poly, id(motion))
+        if key not in state.memo:
+            acts = motion.acts if motion else {}
+            state.memo[key] = poly_term(self.b, poly, self.lookup(state), acts)
+        return state.memo[key]
+
+    def compare(self, c: ir.Compare, state: SymState, motion: Motion | None) -> Term:
+        b = self.b
+        zero = b.num(0)
+        if motion is None:
+            return b.cmp(c.op, self.value(c.expr, state), zero)
+        seq = [self.value(c.expr, state)] + [
+            self.value(d, state, motion) for d in motion.chain(c.expr)
+        ]
+        pos = self._first_sign(seq, ">")
+        neg = self._first_sign(seq, "<")
+        table = {
+            ">": pos,
+            ">=": b.not_(neg),
+            "<": neg,
+            "<=": b.not_(pos),
+            "=": b.and_([b.not_(pos), b.not_(neg)]),
+            "!=": b.or_([pos, neg]),
+        }
+        return table[c.op]
+
+    def _first_sign(self, seq: list[Term], op: str) -> Term:
+        b = self.b
+        zero = b.num(0)
+        options = []
+        for k, term in enumerate(seq):
+            zeros = [b.cmp("=", s, zero) for s in seq[:k]]
+            options.append(b.and_([*zeros, b.cmp(op, term, zero)]))
+        return b.or_(options)
+
+    def holds(self, cond: ir.Condition, state: SymState, motion: Motion | None = None) -> Term:
+        """``motion=None``: exact; else the right limit under ``motion``."""
+        b = self.b
+        if isinstance(cond, ir.Truth):
+            return b.true if cond.value else b.false
+        if isinstance(cond, ir.Atom):
+            return state.values.get(cond.name, b.false)
+        if isinstance(cond, ir.Compare):
+            return self.compare(cond, state, motion)
+        if isinstance(cond, ir.Not):
+            return b.not_(self.holds(cond.item, state, motion))
+        items = [self.holds(c, state, motion) for c in cond.items]
+        return b.and_(items) if isinstance(cond, ir.And) else b.or_(items)
+
+    def enabled(self, cond: ir.Condition, state: SymState, motion: Motion | None) -> Term:
+        """An event's precondition: exactly now, or just after now."""
+        exact = self.holds(cond, state)
+        if motion is None:
+            return exact
+        return self.b.or_([exact, self.holds(cond, state, motion)])

@@ -1,0 +1,79 @@
+"""Encoding presets: a dataclass of switches, loaded from TOML files in ``encodings/``.
+
+Every switch is documented in ``encodings/README.md``. A preset is chosen by name
+(``--encoding NAME``); :func:`presets` maps every name found in ``encodings/`` to its
+:class:`EncodingConfig`.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from .errors import InputError
+
+ENCODINGS_DIR = Path(__file__).resolve().parent.parent / "encodings"
+DEFAULT_PRESET = "default"
+
+
+@dataclass(frozen=True)
+class EncodingConfig:
+    """The switches of the happening-bounded encoding."""
+
+    name: str = DEFAULT_PRESET
+    description: str = ""
+    actions_per_happening: int = 2  # action slots per happening, applied in order
+    shared_time_points: bool = True  # may t_{i+1} equal t_i?
+    cascade_depth: int = 3  # event levels per cascade
+    cascade_between_actions: bool = True  # run a cascade after every action slot
+    zero_crossing: str = "guarded"  # "guarded": only when the condition's atoms hold; "all"
+    incremental: bool = True  # one solver for all bounds (else a fresh one per bound)
+    cone_of_influence: bool = True  # drop fluents and operators that cannot reach the goal
+    slot_symmetry: bool = True  # slot k+1 used only if slot k is used
+    empty_happening_symmetry: bool = False  # a happening without action is followed by none
+    max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
+
+    def __post_init__(self) -> None:
+        if self.actions_per_happening < 1:
+            raise InputError("actions_per_happening must be at least 1")
+        if self.cascade_depth < 1:
+            raise InputError("cascade_depth must be at least 1")
+        if self.zero_crossing not in ("guarded", "all"):
+            raise InputError(
+                "unknown zero_crossing style", expected="guarded or all", found=self.zero_crossing
+            )
+
+
+def load_preset(path: Path) -> EncodingConfig:
+    """Read one preset file; unknown keys are an input error, not silently ignored."""
+    try:
+        data: dict[str, Any] = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise InputError(f"cannot read encoding preset {path}: {exc}") from exc
+    known = {f.name for f in fields(EncodingConfig)}
+    unknown = sorted(set(data) - known)
+    if unknown:
+        raise InputError(f"unknown keys in {path.name}", found=", ".join(unknown))
+    data.setdefault("name", path.stem)
+    return EncodingConfig(**data)
+
+
+def presets(directory: Path = ENCODINGS_DIR) -> dict[str, EncodingConfig]:
+    """Registry name -> preset, from every ``*.toml`` file of ``directory``."""
+    registry = {DEFAULT_PRESET: EncodingConfig()}
+    if directory.is_dir():
+        for path in sorted(directory.glob("*.toml")):
+            preset = load_preset(path)
+            registry[preset.name] = preset
+    return registry
+
+
+def get_preset(name: str) -> EncodingConfig:
+    registry = presets()
+    if name not in registry:
+        raise InputError(
+            "unknown encoding preset", expected=" or ".join(sorted(registry)), found=name
+        )
+    return registry[name]
