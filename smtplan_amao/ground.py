@@ -20,6 +20,10 @@ class _Undefined(Exception):
     """A static function without an initial value was read."""
 
 
+class UndefinedValue(Exception):
+    """An effect reads a static function that has no initial value."""
+
+
 def ground_name(name: str, args: tuple[str, ...]) -> str:
     return "(" + " ".join((name, *args)) + ")"
 
@@ -190,15 +194,7 @@ class Grounder:
         try:
             return self.num(e, b)
         except _Undefined as exc:
-            raise InputError(
-                f"function {exc.args[0]} has no initial value",
-                e_pos(e),
-                expected="(= (f ...) v) in :init",
-            ) from None
-
-
-def e_pos(e: S.NumExpr):
-    return getattr(e, "pos", None)
+            raise UndefinedValue(exc.args[0]) from None
 
 
 def _compare(op: str, value: Fraction) -> bool:

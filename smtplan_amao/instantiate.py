@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from . import ir
 from . import syntax as S
-from .ground import Grounder, ground_name
+from .ground import Grounder, UndefinedValue, ground_name
+from .read_common import Context
 
 
-def instantiate(domain: S.Domain, problem: S.Problem) -> ir.Task:
+def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None) -> ir.Task:
+    ctx = ctx or Context(("grounding",))
     g = Grounder(domain, problem)
     actions, processes, events = [], [], []
     for op in domain.operators:
@@ -16,8 +18,16 @@ def instantiate(domain: S.Domain, problem: S.Problem) -> ir.Task:
             if pre == ir.FALSE:
                 continue  # static part false: never applicable
             rates: list[ir.RateTerm] = []
-            effects = tuple(g.effects(op.effects, binding, rates))
             name = ground_name(op.name, tuple(binding[p.name] for p in op.params))
+            try:
+                effects = tuple(g.effects(op.effects, binding, rates))
+            except UndefinedValue as exc:
+                ctx.warn(
+                    f"{op.kind} {name} dropped: its effect reads {exc.args[0]}, which "
+                    "has no initial value",
+                    op.pos,
+                )
+                continue
             if op.kind == "process":
                 processes.append(ir.GroundProcess(name, pre, tuple(rates), effects))
             elif op.kind == "event":
@@ -25,6 +35,7 @@ def instantiate(domain: S.Domain, problem: S.Problem) -> ir.Task:
             else:
                 actions.append(ir.GroundAction(name, pre, effects))
     goal = g.condition(problem.goal, {})
+    _warn_uninitialised(processes, g, ctx)
     atoms, fluents = _mentioned(actions + processes + events, goal)
     atoms |= {f for f in g.facts if _head(f) in g.dynamic_preds}
     fluents |= {f for f in g.values if _head(f) in g.dynamic_funcs}
@@ -44,6 +55,17 @@ def instantiate(domain: S.Domain, problem: S.Problem) -> ir.Task:
         static_true=frozenset(f for f in g.facts if _head(f) not in g.dynamic_preds),
         static_values={f: v for f, v in g.values.items() if _head(f) not in g.dynamic_funcs},
     )
+
+
+def _warn_uninitialised(processes: list, g: Grounder, ctx: Context) -> None:
+    """A fluent that flows but never gets a value is undefined: say so."""
+    flowing = sorted({r.fluent for p in processes for r in p.rates} - set(g.values))
+    for fluent in flowing:
+        ctx.warn(
+            f"numeric fluent {fluent} is changed by a process but has no initial "
+            "value: it is undefined until an effect assigns it",
+            None,
+        )
 
 
 def _head(name: str) -> str:

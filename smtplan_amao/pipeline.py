@@ -46,11 +46,11 @@ def read_text(path: str | Path) -> str:
 
 def parse_files(
     domain_path: str | Path, problem_path: str | Path, timings: Timings | None = None
-) -> tuple[Domain, Problem, list[Warning_]]:
+) -> tuple[Domain, Problem, Context]:
     with timed(timings, "parse"):
         domain, ctx = read_domain(read_text(domain_path), str(domain_path))
         problem = read_problem(read_text(problem_path), str(problem_path), domain, ctx)
-    return domain, problem, ctx.warnings
+    return domain, problem, ctx
 
 
 def load_task(
@@ -60,11 +60,12 @@ def load_task(
     timings: Timings | None = None,
 ) -> ir.Task:
     """Parse and ground a domain and problem into the ground IR."""
-    domain, problem, found = parse_files(domain_path, problem_path, timings)
-    if warnings is not None:
-        warnings.extend(found)
+    domain, problem, ctx = parse_files(domain_path, problem_path, timings)
     with timed(timings, "ground"):
-        return instantiate(domain, problem)
+        task = instantiate(domain, problem, Context(("grounding",), ctx.warnings))
+    if warnings is not None:
+        warnings.extend(ctx.warnings)
+    return task
 
 
 def task_sizes(task: ir.Task) -> dict[str, object]:

@@ -27,12 +27,19 @@ SECTIONS = (
     ":durative-action",
     ":derived",
     ":constraints",
+    ":constraint",
 )
+UNSUPPORTED_SECTIONS = {
+    ":durative-action": "durative actions",
+    ":derived": "derived predicates (:derived)",
+    ":constraints": "trajectory constraints (:constraints)",
+    ":constraint": "ENHSP state invariants (:constraint)",
+}
 
 
 def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
-    root = read_single(text, filename, "domain")
     ctx = Context(("domain",))
+    root = read_root(text, filename, "domain", ctx)
     name = _read_header(root, ctx, "domain")
     domain = S.Domain(name=name, filename=filename)
     ctx = Context((f"domain {name}",), ctx.warnings)
@@ -51,6 +58,15 @@ def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
     if not saw_requirements:
         ctx.warn("domain has no :requirements section; reading it as PDDL+", root.pos)
     return domain, ctx
+
+
+def read_root(text: str, filename: str, what: str, ctx: Context) -> SList:
+    """The file's one top-level list; a trailing ')' too many is only a warning."""
+    stray: list = []
+    root = read_single(text, filename, what, stray)
+    for pos in stray:
+        ctx.warn(f"')' too many after the end of the {what} ignored", pos)
+    return root
 
 
 def _read_header(root: SList, ctx: Context, kind: str) -> str:
@@ -85,7 +101,7 @@ def _read_section(domain: S.Domain, key: str, lst: SList, ctx: Context) -> None:
     elif key in (":action", ":process", ":event"):
         domain.operators.append(_read_operator(domain, key[1:], lst, ctx))
     else:
-        raise ctx.unsupported(f"{key} section", lst)
+        raise ctx.unsupported(f"{UNSUPPORTED_SECTIONS[key]}, section {key}", lst)
 
 
 def _read_types(domain: S.Domain, lst: SList, ctx: Context) -> None:

@@ -19,6 +19,8 @@ from .sexp import SAtom, SExpr, SList
 
 COMPARISONS = ("<", "<=", "=", ">=", ">")
 ARITHMETIC = ("+", "-", "*", "/")
+# functions of other PDDL dialects that have no polynomial form
+MATH_FUNCTIONS = ("sin", "cos", "tan", "sqrt", "exp", "log", "abs", "min", "max")
 NUMERIC_EFFECTS = ("assign", "increase", "decrease", "scale-up", "scale-down")
 
 
@@ -151,10 +153,29 @@ def read_num(node: SExpr, ctx: Context, scope: Scope, allow_time: bool = False) 
     if head in scope.domain.functions:
         sig = scope.domain.functions[head]
         return S.FluentRef(head, read_args(node, sig, ctx, scope), node.pos)
+    if head == "^":
+        return _read_power(node, ctx, scope, allow_time)
+    if head in MATH_FUNCTIONS:
+        raise ctx.unsupported(f"the function '{head}' (no polynomial form)", node)
     found = node.items[0] if node.items else node
     raise ctx.error(
         "expected a numeric expression", found, expected="a number, a function term or (+ - * /)"
     )
+
+
+def _read_power(node: SList, ctx: Context, scope: Scope, allow_time: bool) -> S.NumExpr:
+    """``(^ e n)`` with a constant natural exponent, expanded as a product."""
+    if len(node.items) != 3:
+        raise ctx.error("malformed '^'", node, expected="(^ expression n)")
+    exponent = parse_number(getattr(node.items[2], "text", ""))
+    if exponent is None or exponent.denominator != 1 or exponent < 0:
+        raise ctx.unsupported("'^' with an exponent that is not a natural number", node)
+    base = read_num(node.items[1], ctx, scope, allow_time)
+    if exponent == 0:
+        return S.Num(Fraction(1))
+    if exponent == 1:
+        return base
+    return S.BinOp("*", (base,) * int(exponent), node.pos)
 
 
 def _read_num_atom(node: SAtom, ctx: Context, scope: Scope, allow_time: bool) -> S.NumExpr:

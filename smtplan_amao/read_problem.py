@@ -12,15 +12,15 @@ from .read_common import (
     head_of,
     read_typed_list,
 )
-from .read_domain import _read_header
+from .read_domain import _read_header, read_root
 from .read_formula import Scope, parse_number, read_args, read_condition, read_num
-from .sexp import SList, read_single
+from .sexp import SAtom, SList
 
 SECTIONS = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric", ":constraints")
 
 
 def read_problem(text: str, filename: str, domain: S.Domain, ctx: Context) -> S.Problem:
-    root = read_single(text, filename, "problem")
+    root = read_root(text, filename, "problem", ctx)
     name = _read_header(root, Context(("problem",), ctx.warnings), "problem")
     pctx = Context((f"problem {name}",), ctx.warnings)
     problem = S.Problem(name=name, domain_name="", filename=filename)
@@ -81,21 +81,35 @@ def _read_objects(problem: S.Problem, lst: SList | None, domain: S.Domain, ctx: 
 
 
 def _read_init(problem: S.Problem, lst: SList, scope: Scope, ctx: Context) -> None:
-    domain = scope.domain
     for item in lst.items[1:]:
         fact = expect_list(item, ctx, "an init fact '(p a b)' or '(= (f a) v)'")
-        head = head_of(fact)
-        if head == "=":
-            _read_init_value(problem, fact, scope, ctx)
-        elif head == "at" and len(fact.items) == 3 and _is_number(fact.items[1]):
-            raise ctx.unsupported("timed initial literals", fact)
-        elif head in domain.predicates:
-            args = read_args(fact, domain.predicates[head], ctx, scope)
-            problem.init_facts.append(S.PredRef(head, args, fact.pos))
-        elif head is not None and not head.startswith(":"):
-            ctx.warn(f"init fact of undeclared predicate '{head}' ignored", fact.pos)
-        else:
-            raise ctx.error("expected an init fact", fact, expected="(p a b) or (= (f a) v)")
+        if head_of(fact) == "at" and len(fact.items) == 3 and _is_number(fact.items[1]):
+            if parse_number(fact.items[1].text) != 0:
+                raise ctx.unsupported("timed initial literals", fact)
+            fact = expect_list(fact.items[2], ctx, "an init fact")  # (at 0 f) is just f
+        _read_init_fact(problem, fact, scope, ctx)
+
+
+def _read_init_fact(problem: S.Problem, fact: SList, scope: Scope, ctx: Context) -> None:
+    head = head_of(fact)
+    predicates = scope.domain.predicates
+    if head == "=":
+        _read_init_value(problem, fact, scope, ctx)
+    elif head == "not" and len(fact.items) == 2:
+        ctx.warn("negative init literal ignored (the initial state is closed-world)", fact.pos)
+    elif head in predicates and len(fact.items) - 1 != len(predicates[head].params):
+        ctx.warn(
+            f"init fact '{head}' with {len(fact.items) - 1} argument(s) ignored: "
+            f"the domain declares {len(predicates[head].params)}",
+            fact.pos,
+        )
+    elif head in predicates:
+        args = read_args(fact, predicates[head], ctx, scope)
+        problem.init_facts.append(S.PredRef(head, args, fact.pos))
+    elif head is not None and not head.startswith(":"):
+        ctx.warn(f"init fact of undeclared predicate '{head}' ignored", fact.pos)
+    else:
+        raise ctx.error("expected an init fact", fact, expected="(p a b) or (= (f a) v)")
 
 
 def _is_number(node) -> bool:
@@ -105,7 +119,11 @@ def _is_number(node) -> bool:
 def _read_init_value(problem: S.Problem, fact: SList, scope: Scope, ctx: Context) -> None:
     if len(fact.items) != 3:
         raise ctx.error("malformed numeric init", fact, expected="(= (f a) number)")
-    target = expect_list(fact.items[1], ctx, "a function term '(f a)'")
+    target = fact.items[1]
+    if isinstance(target, SAtom) and target.text in scope.domain.functions:
+        ctx.warn(f"0-ary function '{target.raw}' written without parentheses", target.pos)
+        target = SList((target,), target.pos)
+    target = expect_list(target, ctx, "a function term '(f a)'")
     name = head_of(target)
     if name not in scope.domain.functions:
         ctx.warn(f"value of undeclared function '{name}' ignored", target.pos)

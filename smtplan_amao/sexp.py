@@ -59,21 +59,27 @@ def _scan(text: str, filename: str):
             col += i - start
 
 
-def parse_sexprs(text: str, filename: str) -> list[SExpr]:
-    """All top-level s-expressions of ``text``; raises InputError when unbalanced."""
+def parse_sexprs(text: str, filename: str, stray: list[Position] | None = None) -> list[SExpr]:
+    """All top-level s-expressions of ``text``; raises InputError when unbalanced.
+
+    With ``stray`` given, a ``)`` too many after a complete top-level list (seen in
+    published problem files) is recorded there instead of being an error.
+    """
     stack: list[tuple[Position, list[SExpr]]] = []
     top: list[SExpr] = []
     for kind, lexeme, pos in _scan(text, filename):
         if kind == "(":
             stack.append((pos, []))
         elif kind == ")":
-            if not stack:
+            if stack:
+                open_pos, items = stack.pop()
+                (stack[-1][1] if stack else top).append(SList(tuple(items), open_pos))
+            elif stray is not None and top and isinstance(top[-1], SList):
+                stray.append(pos)
+            else:
                 raise InputError(
                     "unbalanced parentheses", pos, expected="'(' or end of file", found="')'"
                 )
-            open_pos, items = stack.pop()
-            node = SList(tuple(items), open_pos)
-            (stack[-1][1] if stack else top).append(node)
         else:
             atom = SAtom(lexeme.lower(), lexeme, pos)
             (stack[-1][1] if stack else top).append(atom)
@@ -94,9 +100,9 @@ def _end_position(text: str, filename: str) -> Position:
     return Position(filename, len(lines), len(lines[-1]) + 1)
 
 
-def read_single(text: str, filename: str, what: str) -> SList:
+def read_single(text: str, filename: str, what: str, stray: list[Position] | None = None) -> SList:
     """The one top-level list a PDDL file must hold (``what`` names it for messages)."""
-    exprs = parse_sexprs(text, filename)
+    exprs = parse_sexprs(text, filename, stray)
     if not exprs:
         raise InputError(
             f"empty {what} file",

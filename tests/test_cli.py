@@ -36,7 +36,7 @@ def test_unsupported_feature_exit_code(tmp_path, capsys):
     bad = tmp_path / "d.pddl"
     bad.write_text("(define (domain d) (:durative-action a :parameters ()))")
     assert main(["parse", str(bad), TANK_P]) == ExitCode.UNSUPPORTED
-    assert "unsupported PDDL+ feature: :durative-action" in capsys.readouterr().err
+    assert "unsupported PDDL+ feature: durative actions" in capsys.readouterr().err
 
 
 def test_usage_error_exit_code(capsys):

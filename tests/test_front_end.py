@@ -134,15 +134,15 @@ BAD_DOMAINS = [
     ),
     (
         "(:durative-action m :parameters () :duration (= ?duration 1))",
-        "unsupported PDDL+ feature: :durative-action section",
+        "unsupported PDDL+ feature: durative actions, section :durative-action",
         "7:3",
         "",
     ),
     (
-        "(:action a :parameters (?l - link) :effect (p ?l))) )",
-        "unbalanced parentheses",
-        "7:55",
-        "expected '(' or end of file, found ')'",
+        ") (:action a :parameters (?l - link) :effect (p ?l)))",
+        "text after the end of the domain",
+        "7:5",
+        "expected end of file, found '(:action ...)'",
     ),
 ]
 
@@ -231,3 +231,14 @@ def test_division_by_fluent_is_named_as_unsupported(write):
             write("d.pddl", DOMAIN.format(body=body)),
             write("p.pddl", PROBLEM.format(goal="(p l1)")),
         )
+
+
+def test_trailing_close_paren_is_a_warning(write):
+    domain = write("d.pddl", DOMAIN.format(body=GOOD_PROCESS) + " )")
+    warnings = []
+    load_task(domain, write("p.pddl", PROBLEM.format(goal="(p l1)")), warnings)
+    lines = domain.read_text().splitlines()
+    where = f"{len(lines)}:{len(lines[-1])}"
+    assert f"{domain}:{where}: warning: ')' too many after the end of the domain ignored" in [
+        str(w) for w in warnings
+    ]

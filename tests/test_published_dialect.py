@@ -64,11 +64,6 @@ def test_durative_actions_are_named_as_unsupported():
 
 
 # -- constructs met in published files that fail today ------------------------------
-@pytest.mark.xfail(
-    strict=True,
-    reason="0-ary function without parentheses in :init, e.g. (= d 0): SMTPlan car, "
-    "DiNo/ENHSP descent and planetary lander; the domain side already accepts it",
-)
 def test_bare_zero_ary_function_in_init():
     warnings: list = []
     task = load("bare", "bare", warnings)
@@ -76,11 +71,6 @@ def test_bare_zero_ary_function_in_init():
     assert task.static_values["(vel)"] == Fraction(5, 2)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="ENHSP ':constraint' section (state invariant): car_linear_mt_sc, intercept, "
-    "descent, agile_robot, zermelo; today 'unknown domain section' (exit 30)",
-)
 def test_enhsp_constraint_section_is_read_or_named_unsupported():
     try:
         load("constraint", "constraint")
@@ -89,11 +79,6 @@ def test_enhsp_constraint_section_is_read_or_named_unsupported():
     # or read: then the invariant must not be silently dropped (check its IR form here)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="'^' with a constant integer exponent (ENHSP intercept, convoys): "
-    "today 'expected a numeric expression ... found ^'",
-)
 def test_power_with_constant_exponent_expands_to_a_polynomial():
     task = load("power", "power")
     catch = task.action("(catch a b)")
@@ -101,44 +86,23 @@ def test_power_with_constant_exponent_expands_to_a_polynomial():
     assert catch.precondition == ir.Compare("<=", dx * dx - Poly.const(4))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="sin/cos (ENHSP zermelo) should be a clear 'unsupported' (exit 34), "
-    "not an input error (exit 30)",
-)
 def test_trigonometric_functions_are_named_as_unsupported():
     with pytest.raises(UnsupportedFeature):
         load("trig", "trig")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="one ')' too many after the problem (ENHSP intercept instance_1): "
-    "planners that published it ignore trailing tokens; we stop with exit 30",
-)
 def test_trailing_close_paren_after_define_is_a_warning():
     warnings: list = []
     load("neginit", "extra-paren", warnings)
     assert warnings
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="init fact with the wrong arity, (ahead) for (ahead ?s) (ENHSP zermelo "
-    "instances); undeclared init facts are warnings, this one is a hard error",
-)
 def test_init_fact_with_wrong_arity_is_a_warning():
     warnings: list = []
     load("arity", "arity", warnings)
     assert any("ahead" in m for m in messages(warnings))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a ground action whose effect reads a static fluent with no :init value "
-    "(convoys instance_01: a road without a distance) aborts grounding; it should "
-    "drop that ground action (undefined value: not applicable) with a warning",
-)
 def test_ground_action_reading_an_undefined_static_fluent_is_dropped():
     warnings: list = []
     task = load("undefined", "undefined", warnings)
@@ -147,11 +111,6 @@ def test_ground_action_reading_an_undefined_static_fluent_is_dropped():
     assert any("(length p q)" in m for m in messages(warnings))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="(not (p)) in :init (DiNo planetary lander) is reported as "
-    "'undeclared predicate not'; it is a closed-world no-op on a declared predicate",
-)
 def test_negative_init_literals_are_not_called_undeclared_predicates():
     warnings: list = []
     task = load("neginit", "neginit", warnings)
@@ -159,21 +118,11 @@ def test_negative_init_literals_are_not_called_undeclared_predicates():
     assert not any("predicate 'not'" in m for m in messages(warnings))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="(at 0 (not (open))) in :init (DiNo planetary lander) is a timed literal at "
-    "time 0, the same as an init fact; today unsupported (exit 34)",
-)
 def test_timed_literal_at_time_zero_is_an_init_fact():
     task = load("neginit", "til0")
     assert "(open)" not in task.init_true
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a fluent changed by a process but never given an :init value (SMTPlan "
-    "generator_events: ptime) is accepted silently and left out of init_values",
-)
 def test_changing_fluent_without_initial_value_is_reported():
     warnings: list = []
     try:
