@@ -18,6 +18,7 @@ from fractions import Fraction
 from typing import Any
 
 import sympy
+from sympy.polys.numberfields import primitive_element, to_number_field
 
 from .errors import UnsupportedFeature
 
@@ -40,7 +41,29 @@ def normalize(x: Any) -> Num:
     expanded = sympy.expand(x)
     if expanded.is_Rational:
         return Fraction(int(expanded.p), int(expanded.q))
+    if expanded.has(sympy.CRootOf) and not isinstance(expanded, sympy.CRootOf):
+        return _canonical_root(expanded)
     return expanded
+
+
+def _canonical_root(x: Any) -> Num:
+    """An expression over ``CRootOf`` numbers as one root of its minimal polynomial.
+
+    Keeps sums such as ``CRootOf(...) + 2**(1/3)`` (times after several events at
+    irrational instants) from growing: the value is replaced by the real root of
+    its minimal polynomial that equals it (decided exactly).
+    """
+    z = sympy.Symbol("z")
+    try:
+        poly = sympy.Poly(sympy.minimal_polynomial(x, z), z)
+    except (NotImplementedError, ValueError, sympy.PolynomialError):
+        return x
+    if poly.degree() == 1:
+        return normalize(-poly.TC() / poly.LC())
+    for root in poly.real_roots():
+        if exact_sign(root - x) == 0:
+            return root
+    return x
 
 
 def is_exact_zero(x: Num) -> bool:
@@ -134,10 +157,40 @@ def real_roots(coeffs: Coeffs) -> list[Num]:
         return _rational_coeff_roots(c)
     if len(c) == 3:
         return _quadratic_roots(c[0], c[1], c[2])
-    raise UnsupportedFeature(
-        "root isolation of a polynomial of degree > 2 with irrational coefficients",
-        found=" + ".join(f"({x})*tau^{k}" for k, x in enumerate(c)),
-    )
+    return _algebraic_coeff_roots(c)
+
+
+def _algebraic_coeff_roots(c: list[Num]) -> list[Num]:
+    """Degree > 2 with irrational (algebraic) coefficients, exactly.
+
+    With ``theta`` a primitive element of the coefficients' field and ``m`` its
+    minimal polynomial, every root of ``q`` is a root of the rational norm
+    ``N(tau) = Res_y(q(tau, y), m(y))``; the real roots of ``N`` are isolated
+    exactly and kept when ``q`` vanishes there (decided by :func:`exact_sign`).
+    """
+    y = sympy.Symbol("y")
+    try:
+        irrational = list(dict.fromkeys(x for x in c if not isinstance(x, Fraction)))
+        minpoly, weights = primitive_element(irrational, y)
+        theta = sum(w * g for w, g in zip(weights, irrational, strict=True))
+        lifted = sum(_in_field(x, theta, y) * _TAU**k for k, x in enumerate(c))
+        norm = sympy.Poly(sympy.resultant(lifted, minpoly.as_expr(), y), _TAU)
+        candidates = [normalize(r) for r in norm.real_roots()]
+    except (NotImplementedError, sympy.PolynomialError, ValueError) as exc:
+        raise UnsupportedFeature(
+            "root isolation of a polynomial with these irrational coefficients",
+            found=" + ".join(f"({x})*tau^{k}" for k, x in enumerate(c)),
+        ) from exc
+    roots = [r for r in candidates if exact_sign(evaluate_at(c, r)) == 0]
+    return _sorted_distinct(roots)
+
+
+def _in_field(x: Num, theta: Any, y: Any) -> Any:
+    """``x`` as a rational polynomial in ``y`` standing for ``theta``."""
+    if isinstance(x, Fraction):
+        return sympy.Rational(x.numerator, x.denominator)
+    rep = to_number_field(x, theta).coeffs()
+    return sympy.Poly(rep, y).as_expr()
 
 
 def _rational_coeff_roots(c: list[Fraction]) -> list[Num]:

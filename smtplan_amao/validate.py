@@ -14,7 +14,8 @@ Semantics, case by case:
   is a sequence of levels: all enabled events fire together (effects evaluated in
   the state before the level), then the next level is computed, up to a fixpoint.
   An event that is still enabled right after it fired, or a cascade deeper than
-  ``max_cascade``, is reported as a livelock.
+  ``max_cascade``, is reported as a livelock; more than ``max_happenings``
+  happenings (e.g. a Zeno bouncing ball) is reported as ``zeno``.
 * **Strict thresholds / limits.** A process or event precondition is evaluated at an
   instant ``t`` with the flow that is active from ``t`` on: a comparison whose
   polynomial is exactly zero at ``t`` takes the sign of its first non-zero time
@@ -65,7 +66,7 @@ from .roots import Num, compare, normalize, to_float
 from .simstep import Dynamics, event_enabled, settle
 
 MAX_CASCADE = 100
-MAX_HAPPENINGS = 10_000
+MAX_HAPPENINGS = 2_000
 
 
 @dataclass
@@ -156,8 +157,8 @@ class _Stop(Exception):
 class _Run:
     """One simulation: current time, state, active processes, trace."""
 
-    def __init__(self, task: ir.Task, max_cascade: int) -> None:
-        self.task, self.max_cascade = task, max_cascade
+    def __init__(self, task: ir.Task, max_cascade: int, max_happenings: int) -> None:
+        self.task, self.max_cascade, self.max_happenings = task, max_cascade, max_happenings
         self.time: Num = Fraction(0)
         self.state = initial_state(task)
         self.dyn: Dynamics = Dynamics((), {})
@@ -228,8 +229,8 @@ class _Run:
     def move_to(self, target: Num) -> None:
         """Let time flow to ``target``, creating happenings at every change."""
         while compare(self.time, target) < 0:
-            if len(self.trace) > MAX_HAPPENINGS:
-                raise self.fail("zeno", f"more than {MAX_HAPPENINGS} happenings")
+            if len(self.trace) > self.max_happenings:
+                raise self.fail("zeno", f"more than {self.max_happenings} happenings (Zeno?)")
             horizon = target - self.time
             change = simstep.next_change(self.task, self.state, self.dyn, horizon)
             tau = horizon if change is None else change
@@ -252,9 +253,10 @@ def simulate(
     until: Num | None = None,
     check_goal: bool = False,
     max_cascade: int = MAX_CASCADE,
+    max_happenings: int = MAX_HAPPENINGS,
 ) -> ValidationReport:
     """Run ``plan`` on ``task``; with ``until``, stop at that time (a plan prefix)."""
-    run = _Run(task, max_cascade)
+    run = _Run(task, max_cascade, max_happenings)
     end = plan.end() if until is None else until
     try:
         _execute(run, plan, end)
@@ -290,9 +292,14 @@ def _execute(run: _Run, plan: Plan, end: Num) -> None:
         run.close(happening)
 
 
-def validate(task: ir.Task, plan: Plan, max_cascade: int = MAX_CASCADE) -> ValidationReport:
+def validate(
+    task: ir.Task,
+    plan: Plan,
+    max_cascade: int = MAX_CASCADE,
+    max_happenings: int = MAX_HAPPENINGS,
+) -> ValidationReport:
     """Simulate the whole plan and check the goal at its end time."""
-    return simulate(task, plan, check_goal=True, max_cascade=max_cascade)
+    return simulate(task, plan, None, True, max_cascade, max_happenings)
 
 
 def state_at(task: ir.Task, report: ValidationReport, time: Num) -> State:

@@ -5,7 +5,6 @@ from fractions import Fraction
 import pytest
 import sympy
 
-from smtplan_amao.errors import UnsupportedFeature
 from smtplan_amao.roots import (
     compare,
     exact_sign,
@@ -16,6 +15,7 @@ from smtplan_amao.roots import (
 )
 
 F = Fraction
+_T = sympy.Symbol("t")
 
 
 def test_linear_root_is_exact_fraction():
@@ -63,9 +63,23 @@ def test_quadratic_with_irrational_coefficients():
     assert len(roots) == 2 and sympy.simplify(roots[1] ** 4 - 8) == 0
 
 
-def test_degree_three_with_irrational_coefficients_unsupported():
-    with pytest.raises(UnsupportedFeature, match="degree > 2"):
-        real_roots([sympy.sqrt(2), F(0), F(0), F(1)])
+def test_cubic_with_irrational_coefficients_exact():
+    # (tau + 2^(1/3))^3 - 2 - 2 = 0  <=>  tau = 4^(1/3) - 2^(1/3)
+    c = sympy.cbrt(2)
+    coeffs = [normalize(c**3 - 4), normalize(3 * c**2), normalize(3 * c), F(1)]
+    (root,) = real_roots(coeffs)
+    assert exact_sign(root - (sympy.cbrt(4) - c)) == 0
+
+
+def test_quartic_with_sqrt_coefficients_keeps_only_true_roots():
+    # (tau^2 - 2)(tau - sqrt 3)(tau + 1): roots -sqrt2, -1, sqrt2, sqrt3, not -sqrt3
+    s3 = sympy.sqrt(3)
+    expr = sympy.expand((_T**2 - 2) * (_T - s3) * (_T + 1))
+    coeffs = [normalize(expr.coeff(_T, k)) for k in range(5)]
+    roots = real_roots(coeffs)
+    expected = [-sympy.sqrt(2), -1, sympy.sqrt(2), s3]
+    assert len(roots) == 4
+    assert all(exact_sign(r - e) == 0 for r, e in zip(roots, expected, strict=True))
 
 
 def test_exact_sign_decides_hidden_zero():

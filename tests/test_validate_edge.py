@@ -113,3 +113,34 @@ def test_process_turned_on_by_crossing():
     )
     assert report.final_state.values == {X: 8, Y: Fraction(100 - 3 * 3 / 2)}
     assert [h.time for h in report.happenings] == [0, Fraction(5, 2), 4]
+
+
+def test_zeno_bouncing_ball_hits_the_happening_bound():
+    h, v = "(h)", "(v)"
+    fall = ir.GroundProcess(
+        "(fall)", ir.TRUE, (ir.RateTerm(h, -Poly.var(v)), ir.RateTerm(v, Poly.const(4)))
+    )
+    hit = ir.And((ir.Compare("<=", Poly.var(h)), ir.Compare(">", Poly.var(v))))
+    bounce = event("(bounce)", hit, ir.NumericEffect(v, "assign", Poly.var(v) * Fraction(-1, 2)))
+    t = task([bounce], [fall], init={h: Fraction(10), v: Fraction(0)})
+    report = validate(t, Plan(end_time=Fraction(8)), max_happenings=30)
+    assert report.failure.kind == "zeno"
+    first = report.happenings[1]
+    assert str(first.time) == "sqrt(5)" and str(first.state.values[v]) == "-2*sqrt(5)"
+
+
+def test_cubic_motion_with_events_at_cube_root_instants():
+    # x''' = 6 from rest: x = t^3, wrapped to 0 at x >= 2, so events at t^3 = 2, 4, ...
+    v, a = "(v)", "(a)"
+    jerk = ir.GroundProcess(
+        "(j)",
+        ir.TRUE,
+        (ir.RateTerm(X, Poly.var(v)), ir.RateTerm(v, Poly.var(a)), ir.RateTerm(a, Poly.const(6))),
+    )
+    wrap = event("(w)", ir.Compare(">=", x - 2), assign(X, 0))
+    t = task([wrap], [jerk], init={X: Fraction(0), v: Fraction(0), a: Fraction(0)})
+    report = validate(t, Plan(end_time=Fraction(8, 5)))
+    times = [h.time for h in report.happenings if h.events]
+    assert [str(time) for time in times] == ["2**(1/3)", "2**(2/3)"]
+    assert report.final_state.values[X] == Fraction(12, 125)
+    assert report.final_state.values[a] == Fraction(48, 5)
