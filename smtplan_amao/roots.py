@@ -8,7 +8,12 @@ used to decide a sign: :func:`exact_sign` decides zero exactly (sympy's own
 precision-doubling evaluation to tell the sign of a number known to be non-zero.
 
 A univariate polynomial in the elapsed time ``tau`` is a coefficient list, lowest
-degree first: ``[c0, c1, c2]`` is ``c0 + c1*tau + c2*tau**2``.
+degree first: ``[c0, c1, c2]`` is ``c0 + c1*tau + c2*tau**2``. Roots: degree 1 by
+division; rational quadratics with a square discriminant stay Fraction; other
+rational polynomials go to sympy's exact ``real_roots`` (radicals, ``CRootOf``);
+quadratics with irrational coefficients use the formula with an exact sign of the
+discriminant; higher degree with irrational coefficients goes through the norm
+(see :func:`_algebraic_coeff_roots`).
 """
 
 from __future__ import annotations

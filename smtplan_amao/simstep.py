@@ -59,9 +59,20 @@ def holds_right(cond: ir.Condition, state: State, rates: Rates) -> bool:
 
 def event_enabled(event: ir.GroundEvent, state: State, dyn: Dynamics) -> bool:
     """Exactly true now, or true just after now (the infimum of its true set)."""
-    return holds(event.precondition, state) or (
-        bool(dyn.rates) and holds_right(event.precondition, state, dyn.rates)
-    )
+    return bool(enabled_events([event], state, dyn))
+
+
+def enabled_events(
+    events: Sequence[ir.GroundEvent], state: State, dyn: Dynamics
+) -> list[ir.GroundEvent]:
+    """The events enabled at ``state`` (one shared trajectory for all of them)."""
+    sign_of = right_signs(state, dyn.rates) if dyn.rates else None
+    return [
+        e
+        for e in events
+        if holds(e.precondition, state)
+        or (sign_of is not None and holds_with(e.precondition, state, sign_of))
+    ]
 
 
 def settle(task: ir.Task, state: State) -> Dynamics | None:
@@ -140,7 +151,7 @@ def _sort_distinct(values: list[Num]) -> list[Num]:
 
 def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
     events = [e for e in task.events if maybe(e.precondition, state) is None]
-    if any(event_enabled(e, state, dyn) for e in events):
+    if enabled_events(events, state, dyn):
         return True
     sign_of = right_signs(state, dyn.rates)
     active = set(dyn.active)

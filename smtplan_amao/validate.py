@@ -36,6 +36,12 @@ Semantics, case by case:
   the candidates are the exact real roots (:mod:`smtplan_amao.roots`) of every
   comparison along the trajectory, inspected in order. Flow-triggered events at
   the time of a plan step fire before the step's actions.
+* **Effects** of one action, or of all events of one cascade level, are applied
+  simultaneously (see :mod:`smtplan_amao.evaluate`); conflicting writes are a
+  violation (``effect``); reading a fluent without a value is ``undefined``.
+* **Exact numbers.** Times and values are Fraction; after an event at an
+  irrational instant (a quadratic crossing such as ``sqrt(5)``) they are exact
+  sympy algebraic numbers, and later roots are found over that number field.
 * **Goal** is checked at the plan's end time (the explicit end, else the last
   step's time), after the actions and cascades there.
 * **Report.** Valid, or the first violation with its time, happening index,
@@ -63,7 +69,7 @@ from .evaluate import (
 from .flows import advance, trajectories
 from .plan import Plan, PlanStep, format_time, plan_to_json
 from .roots import Num, compare, normalize, to_float
-from .simstep import Dynamics, event_enabled, settle
+from .simstep import Dynamics, enabled_events, settle
 
 MAX_CASCADE = 100
 MAX_HAPPENINGS = 2_000
@@ -187,7 +193,7 @@ class _Run:
             if after != self.state:
                 self.state = after
                 continue
-            fired = [e for e in self.task.events if event_enabled(e, self.state, self.dyn)]
+            fired = enabled_events(self.task.events, self.state, self.dyn)
             if not fired:
                 return
             again = [e.name for e in fired if e.name in previous]
@@ -231,12 +237,12 @@ class _Run:
         while compare(self.time, target) < 0:
             if len(self.trace) > self.max_happenings:
                 raise self.fail("zeno", f"more than {self.max_happenings} happenings (Zeno?)")
-            horizon = target - self.time
+            horizon = normalize(target - self.time)
             change = simstep.next_change(self.task, self.state, self.dyn, horizon)
-            tau = horizon if change is None else change
+            tau = horizon if change is None or compare(change, horizon) == 0 else change
             traj = trajectories(self.dyn.rates, self.state.values)
             self.state = self.state.with_values(advance(traj, self.state.values, tau))
-            self.time = target if change is None else _add(self.time, tau)
+            self.time = target if tau is horizon else _add(self.time, tau)
             if compare(self.time, target) < 0:
                 happening = self.open_happening()
                 self.cascade(happening)
