@@ -51,9 +51,7 @@ Semantics, case by case:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Any
 
 from . import ir, simstep
 from .evaluate import (
@@ -67,92 +65,23 @@ from .evaluate import (
     show_condition,
 )
 from .flows import advance, trajectories
-from .plan import Plan, PlanStep, format_time, plan_to_json
-from .roots import Num, compare, normalize, to_float
+from .plan import Plan, PlanStep
+from .roots import Num, compare, normalize
 from .simstep import Dynamics, enabled_events, settle
+from .trace import Failure, Happening, ValidationReport
+
+__all__ = [
+    "Failure",
+    "Happening",
+    "ValidationReport",
+    "sample",
+    "simulate",
+    "state_at",
+    "validate",
+]
 
 MAX_CASCADE = 100
 MAX_HAPPENINGS = 2_000
-
-
-@dataclass
-class Happening:
-    time: Num
-    actions: list[str] = field(default_factory=list)
-    events: list[str] = field(default_factory=list)
-    processes: tuple[str, ...] = ()  # active after the happening
-    state: State = field(default_factory=State)
-    order: list[str] = field(default_factory=list)  # "action (a)" / "event (e)" as applied
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "time": format_time(self.time),
-            "time_float": to_float(self.time),
-            "actions": self.actions,
-            "events": self.events,
-            "processes": list(self.processes),
-            "order": self.order,
-            "state": self.state.to_json(),
-        }
-
-
-@dataclass
-class Failure:
-    kind: str  # precondition, unknown-action, goal, livelock, effect, undefined, zeno
-    time: Num
-    happening: int
-    message: str
-    condition: str | None
-    state: State
-
-    def describe(self) -> str:
-        text = (
-            f"invalid at time {format_time(self.time)} (happening {self.happening}): {self.message}"
-        )
-        if self.condition:
-            text += f"\n  failed condition: {self.condition}"
-        return text + "\n  state:\n    " + self.state.describe().replace("\n", "\n    ")
-
-
-@dataclass
-class ValidationReport:
-    plan: Plan
-    happenings: list[Happening]
-    final_state: State
-    failure: Failure | None
-    end_time: Num
-
-    @property
-    def valid(self) -> bool:
-        return self.failure is None
-
-    def describe(self) -> str:
-        if self.failure is not None:
-            return "Plan INVALID: " + self.failure.describe()
-        return (
-            f"Plan valid: {len(self.plan.steps)} steps, {len(self.happenings)} happenings, "
-            f"goal holds at end time {format_time(self.end_time)}"
-        )
-
-    def to_json(self) -> dict[str, Any]:
-        events = [(h.time, h.events) for h in self.happenings if h.events]
-        data = plan_to_json(self.plan, "valid" if self.valid else "invalid", events)
-        data["trace"] = [h.to_json() for h in self.happenings]
-        data["final_state"] = self.final_state.to_json()
-        data["failure"] = None if self.failure is None else _failure_json(self.failure)
-        return data
-
-
-def _failure_json(f: Failure) -> dict[str, Any]:
-    return {
-        "kind": f.kind,
-        "time": format_time(f.time),
-        "time_float": to_float(f.time),
-        "happening": f.happening,
-        "message": f.message,
-        "condition": f.condition,
-        "state": f.state.to_json(),
-    }
 
 
 class _Stop(Exception):
