@@ -8,7 +8,7 @@ Our VAL-style format, one step a line, times exact::
 
 Times are decimals (read exactly: ``1.25`` is 5/4) or fractions ``p/q``. The end
 time is given by ``; end T`` or ``T: @PlanEND``; without one it is the time of the
-last step. ENHSP's output is read too: ``t: (a args)``, ``t: -----waiting---- [d]``
+last step. ENHSP's output is read too: ``t: (a args)``, ``t: -----waiting---- [t_end]``
 (the end is at least ``t + d``) and ``t: @PlanEND``; when the file holds ENHSP's
 whole log, only the lines after ``Found Plan:`` are read. Steps at one time keep
 their file order. The writers print times exactly (a finite decimal when the time
@@ -137,8 +137,9 @@ def _read_body(
         return
     waiting = _WAITING.match(body)
     if waiting:
-        duration = _duration(waiting.group("rest"), plan.source, number, col, required=True)
-        waits.append(time + (duration or Fraction(0)))
+        # ENHSP writes the instant the wait ends in brackets, not its length
+        until = _duration(waiting.group("rest"), plan.source, number, col, required=True)
+        waits.append(until if until is not None else time)
         return
     if not body.startswith("(") or ")" not in body:
         raise _error(

@@ -52,7 +52,7 @@ def test_comments_and_blank_lines_ignored():
 def test_enhsp_format_with_waiting_and_planend():
     text = (
         "0.0: (start l1)\n0.0: -----waiting---- [2.5]\n"
-        "2.5: (stop l1)\n2.5: -----waiting---- [1.0]\n"
+        "2.5: (stop l1)\n2.5: -----waiting---- [3.5]\n"
     )
     plan = parse_plan(text)
     assert [(s.time, s.action) for s in plan.steps] == [
