@@ -28,6 +28,7 @@ class PysmtBackend:
         self.solver_name = solver_name
         self.solver = self.env.factory.Solver(name=solver_name, logic=None)
         self.assertions: list[Term] = []
+        self.reason = ""  # why the last check was unknown
         self.true = self.mgr.TRUE()
         self.false = self.mgr.FALSE()
 
@@ -87,9 +88,11 @@ class PysmtBackend:
         native = getattr(self.solver, "z3", None)
         if timeout_s is not None and native is not None:
             native.set("timeout", max(1, int(timeout_s * 1000)))
+        self.reason = ""
         try:
             result = self.solver.solve(list(assumptions))
         except Exception:  # pysmt raises SolverReturnedUnknownResultError on timeouts
+            self.reason = native.reason_unknown() if native is not None else "unknown"
             return "unknown"
         return "sat" if result else "unsat"
 

@@ -17,6 +17,7 @@ class Backend(Protocol):
     """What the encoder, the deepening loop and the decoder need from a solver."""
 
     name: str
+    reason: str
     true: Term
     false: Term
 

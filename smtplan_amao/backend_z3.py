@@ -24,6 +24,7 @@ class Z3Backend:
         self.ctx = z3.Context()
         self.solver = z3.Solver(ctx=self.ctx)
         self.assertions: list[Term] = []
+        self.reason = ""  # why the last check was unknown
         self.true = z3.BoolVal(True, self.ctx)
         self.false = z3.BoolVal(False, self.ctx)
 
@@ -96,7 +97,10 @@ class Z3Backend:
     def check(self, assumptions: Sequence[Term], timeout_s: float | None) -> str:
         if timeout_s is not None:
             self.solver.set("timeout", max(1, int(timeout_s * 1000)))
+        self.reason = ""
         result = self.solver.check(*assumptions)
+        if result == z3.unknown:
+            self.reason = self.solver.reason_unknown()
         if result == z3.sat:
             self._model = self.solver.model()
             return "sat"

@@ -55,6 +55,10 @@ def deepen(
             emit_dir.mkdir(parents=True, exist_ok=True)
             (emit_dir / f"bound-{n:03d}.smt2").write_text(enc.b.to_smt2([lit]))
         encoded = time.perf_counter()
+        if deadline is not None and time.time() >= deadline:
+            enc.b.reason = "time limit reached while encoding"
+            result.status = "unknown"
+            return result
         remaining = None if deadline is None else max(0.001, deadline - time.time())
         answer = enc.b.check([lit], remaining)
         record = BoundRecord(n, answer, encoded - start, time.perf_counter() - encoded)

@@ -38,6 +38,8 @@ class HappeningVars:
     slots: list[list[tuple[str, Term]]] = field(default_factory=list)  # (action, do-var)
     fired: list[tuple[str, Term]] = field(default_factory=list)  # (event, fire-var)
     end: Term | None = None  # the assumption literal "this is the last happening"
+    busy: Term | None = None  # an action, a flow-triggered event or a process switch here
+    full: Term | None = None  # the last action slot is used
 
 
 class HappeningEncoder:
@@ -51,7 +53,13 @@ class HappeningEncoder:
         self.happenings: list[HappeningVars] = []
         self.constraints: list[Term] = []
         self.readers = self._readers()
-        self.action_writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))
+        writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))
+        # after an action: readers of what actions write, and every event whose right
+        # limit depends on the motion (an action may start or stop processes)
+        moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
+        self.after_action = _unique(
+            [e for v in sorted(writes) for e in self.readers.get(v, [])] + moved
+        )
         self.derivs: dict = {}
 
     # -- bookkeeping ------------------------------------------------------------
@@ -75,6 +83,9 @@ class HappeningEncoder:
                 out.setdefault(var, []).append(ev)
         return out
 
+    def _motion_dependent(self, cond: ir.Condition) -> bool:
+        return any(c.expr.variables() & set(self.field) for c in compares_in(cond))
+
     def _motion_reads(self, cond: ir.Condition) -> set[str]:
         return {v for f in cond_vars(cond) if f in self.field for v in self.field[f].variables()}
 
@@ -97,29 +108,49 @@ class HappeningEncoder:
             time = self.b.real(smt_name("t", i))
             op = "<=" if self.config.shared_time_points else "<"
             self.require(self.b.cmp(op, prev.time, time))
+            self._no_idle(i, prev, time)
             hv = HappeningVars(time, self.zero.interval(i - 1, prev, time))
         self.happenings.append(hv)
         self._encode_happening(i, hv)
         return i
 
+    def _no_idle(self, i: int, prev: HappeningVars, time: Term) -> None:
+        """Symmetry breaking: a happening that is not the last one does something, and a
+        happening shares its time point with the previous one only if that one is full."""
+        if not self.config.slot_symmetry:
+            return
+        if i >= 2 and prev.busy is not None:
+            self.require(prev.busy)
+        if self.config.shared_time_points and prev.full is not None:
+            self.require(self.b.implies(self.b.cmp("=", time, prev.time), prev.full))
+
     def _encode_happening(self, i: int, hv: HappeningVars) -> None:
         b, procs = self.b, self.task.processes
         hv.acts = {act_symbol(p): b.boolean(smt_name("act", i, p.name)) for p in procs}
         depth = self.config.max_taylor_degree
-        before = Motion(self.field, self._acts_before(i, hv), self.derivs, depth)
+        pre = self._acts_before(i, hv)
+        before = Motion(self.field, pre, self.derivs, depth)
         state = self._cascade(i, "c0", hv.state_in, before, list(self.task.events), hv)
+        signals = [v for _, v in hv.fired]
+        if i > 0:
+            prev = self.happenings[i - 1].acts
+            signals += [
+                b.not_(b.iff(pre[k], prev[k])) for k in sorted(pre) if pre[k] is not prev[k]
+            ]
         motion = Motion(self.field, hv.acts, self.derivs, depth)
         previous_used: Term | None = None
         for k in range(self.config.actions_per_happening):
             state, used = self._slot(i, k, state, hv)
+            signals.append(used)
+            hv.full = used
             if self.config.slot_symmetry and previous_used is not None:
                 self.require(b.implies(used, previous_used))
             previous_used = used
             last = k == self.config.actions_per_happening - 1
             if self.config.cascade_between_actions or last:
-                cands = [e for v in sorted(self.action_writes) for e in self.readers.get(v, [])]
-                state = self._cascade(i, f"c{k + 1}", state, motion, _unique(cands), hv)
+                state = self._cascade(i, f"c{k + 1}", state, motion, self.after_action, hv)
         hv.state_out = state
+        hv.busy = b.or_(signals)
         self._define_acts(hv.acts, state, motion)
 
     def _acts_before(self, i: int, hv: HappeningVars) -> dict[str, Term]:

@@ -90,6 +90,17 @@ class Conditions:
     def __init__(self, b: Backend, static: dict[str, Fraction]) -> None:
         self.b = b
         self.static = static
+        self.memo: dict[tuple[Any, ...], Term] = {}
+        self.vars: dict[int, tuple[str, ...]] = {}
+
+    def _key(self, kind: str, cond: ir.Condition, state: SymState, motion: Motion | None) -> Any:
+        """Memo key: the condition, the motion and the terms of what it reads."""
+        names = self.vars.get(id(cond))
+        if names is None:
+            names = tuple(sorted(_read_names(cond, motion.field if motion else {})))
+            self.vars[id(cond)] = names
+        terms = tuple(id(state.values.get(n)) for n in names)
+        return (kind, id(cond), id(motion) if motion else 0, terms)
 
     def lookup(self, state: SymState, tau: Term | None = None) -> Callable[[str], Term]:
         def get(name: str) -> Term:
@@ -154,8 +165,21 @@ class Conditions:
         return b.and_(items) if isinstance(cond, ir.And) else b.or_(items)
 
     def enabled(self, cond: ir.Condition, state: SymState, motion: Motion | None) -> Term:
-        """An event's precondition: exactly now, or just after now."""
-        exact = self.holds(cond, state)
-        if motion is None:
-            return exact
-        return self.b.or_([exact, self.holds(cond, state, motion)])
+        """An event's precondition: exactly now, or just after now (memoised)."""
+        key = self._key("enabled", cond, state, motion)
+        if key not in self.memo:
+            exact = self.holds(cond, state)
+            right = None if motion is None else self.holds(cond, state, motion)
+            self.memo[key] = exact if right is None else self.b.or_([exact, right])
+        return self.memo[key]
+
+
+def _read_names(cond: ir.Condition, field: dict[str, Poly]) -> set[str]:
+    """Atoms and fluents a condition reads, with the fluents its motion reads."""
+    from .encode_cone import cond_vars
+
+    names = cond_vars(cond)
+    for f in list(names):
+        if f in field:
+            names |= {v for v in field[f].variables() if not v.startswith(ACT)}
+    return names

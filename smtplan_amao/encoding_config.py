@@ -26,13 +26,12 @@ class EncodingConfig:
     description: str = ""
     actions_per_happening: int = 2  # action slots per happening, applied in order
     shared_time_points: bool = True  # may t_{i+1} equal t_i?
-    cascade_depth: int = 3  # event levels per cascade
+    cascade_depth: int = 2  # event levels per cascade (Modified wraps need 2)
     cascade_between_actions: bool = True  # run a cascade after every action slot
     zero_crossing: str = "guarded"  # "guarded": only when the condition's atoms hold; "all"
     incremental: bool = True  # one solver for all bounds (else a fresh one per bound)
     cone_of_influence: bool = True  # drop fluents and operators that cannot reach the goal
     slot_symmetry: bool = True  # slot k+1 used only if slot k is used
-    empty_happening_symmetry: bool = False  # a happening without action is followed by none
     max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
 
     def __post_init__(self) -> None:

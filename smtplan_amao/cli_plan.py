@@ -1,0 +1,185 @@
+"""``smtplan-amao plan``: find a timed plan with the SMT encoding, validate it, print it.
+
+Exit codes (see README): 0 plan found, 10 no plan within --bound-max happenings,
+23 out of time, 22 out of memory, 30 input error, 34 unsupported feature, 35 internal
+error (for instance a plan the validator rejects: such a plan is never printed).
+"""
+
+from __future__ import annotations
+
+import json
+import resource
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import click
+
+from .backend_registry import BACKENDS
+from .deepen import BoundRecord
+from .encoding_config import get_preset, presets
+from .errors import InputError
+from .pipeline import load_task, timed
+from .plan import format_time, plan_to_json, write_val
+from .planner import Outcome, plan_task
+
+
+def _limit_memory(megabytes: int | None) -> None:
+    """Cap the address space (Python and z3) and tell z3 its own budget."""
+    if megabytes is None:
+        return
+    import z3
+
+    in_use = _address_space_mb()
+    if megabytes < in_use + 32:  # z3 cannot even start below this: report, do not crash
+        raise MemoryError(f"--memory-limit {megabytes} MB is below the {in_use} MB in use")
+    z3.set_param("memory_max_size", max(16, int((megabytes - in_use) * 0.8)))
+    limit = megabytes * 1024 * 1024
+    _, hard = resource.getrlimit(resource.RLIMIT_AS)
+    if hard != resource.RLIM_INFINITY:
+        limit = min(limit, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
+
+
+def _address_space_mb() -> int:
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmSize:"):
+                return int(line.split()[1]) // 1024
+    except OSError:
+        pass
+    return 0
+
+
+@contextmanager
+def _memory_guard() -> Iterator[None]:
+    """z3's own out-of-memory error becomes the documented out-of-memory exit."""
+    import z3
+
+    try:
+        yield
+    except z3.Z3Exception as exc:
+        if "memory" in str(exc).lower():
+            raise MemoryError(str(exc)) from exc
+        raise
+
+
+def _progress(verbose: bool) -> Any:
+    def show(r: BoundRecord) -> None:
+        if verbose:
+            size = f", {r.variables} variables, {r.assertions} assertions" if r.variables else ""
+            click.echo(
+                f"bound {r.bound}: {r.result} (encode {r.encode_s:.3f}s, "
+                f"solve {r.solve_s:.3f}s{size})",
+                err=True,
+            )
+
+    return show
+
+
+def outcome_json(out: Outcome) -> dict[str, Any]:
+    data: dict[str, Any] = {"status": out.status, "bound": out.bound}
+    if out.plan is not None:
+        data["makespan"] = format_time(out.plan.end())
+        data["makespan_float"] = float(out.plan.end())
+        data["plan"] = plan_to_json(out.plan)
+    if out.optimal is not None:
+        data["optimal_at_bound"] = out.optimal
+    data["bounds"] = [
+        {
+            "bound": r.bound,
+            "result": r.result,
+            "encode_s": round(r.encode_s, 6),
+            "solve_s": round(r.solve_s, 6),
+            "variables": r.variables,
+            "assertions": r.assertions,
+        }
+        for r in out.records
+    ]
+    data["seconds"] = {k: round(v, 6) for k, v in out.timings.items()}
+    if out.reason:
+        data["reason"] = out.reason
+    return data
+
+
+def _message(out: Outcome, bound_max: int) -> str:
+    if out.status == "no-plan-in-bound":
+        return f"no plan with at most {bound_max} happenings"
+    if out.status == "out-of-time":
+        return "out of time" + (f" ({out.reason})" if out.reason else "")
+    if out.status == "out-of-memory":
+        return "out of memory" + (f" ({out.reason})" if out.reason else "")
+    return f"internal error: the solver gave up ({out.reason or 'unknown'})"
+
+
+@click.command("plan")
+@click.argument("domain", type=click.Path(dir_okay=False))
+@click.argument("problem", type=click.Path(dir_okay=False))
+@click.option("--encoding", default="default", show_default=True, help="Preset in encodings/.")
+@click.option("--backend", type=click.Choice(sorted(BACKENDS)), default="z3", show_default=True)
+@click.option("--bound-min", type=click.IntRange(0), default=0, show_default=True)
+@click.option("--bound-max", type=click.IntRange(0), default=30, show_default=True)
+@click.option("--step", type=click.IntRange(1), default=1, show_default=True)
+@click.option("--time-limit", type=click.FloatRange(0, min_open=True), help="Seconds.")
+@click.option("--memory-limit", type=click.IntRange(16), help="Megabytes (enforced).")
+@click.option("--plan-file", type=click.Path(dir_okay=False), help="Also write the plan here.")
+@click.option("--format", "fmt", type=click.Choice(["val", "json"]), default="val")
+@click.option("--emit-smt2", type=click.Path(file_okay=False), help="One SMT-LIB2 file per bound.")
+@click.option("--optimize", type=click.Choice(["makespan"]), help="Earliest end at the bound.")
+@click.option("--list-encodings", is_flag=True, help="List the presets and exit.")
+@click.option("-v", "--verbose", is_flag=True, help="Timing of every phase, formula sizes.")
+@click.pass_context
+def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
+    """Plan DOMAIN/PROBLEM; print a plan that our validator accepts."""
+    from .cli import print_warnings
+
+    if opts["list_encodings"]:
+        for name, preset in presets().items():
+            click.echo(f"{name}: {preset.description}")
+        return
+    if opts["bound_min"] > opts["bound_max"]:
+        raise InputError("--bound-min is larger than --bound-max")
+    config = get_preset(opts["encoding"])
+    warnings: list = []
+    timings: dict[str, float] = {}
+    task = load_task(domain, problem, warnings, timings)
+    print_warnings(warnings)
+    verbose = opts["verbose"]
+    _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
+    with timed(timings, "plan"), _memory_guard():
+        out = plan_task(
+            task,
+            config,
+            opts["backend"],
+            range(opts["bound_min"], opts["bound_max"] + 1, opts["step"]),
+            opts["time_limit"],
+            Path(opts["emit_smt2"]) if opts["emit_smt2"] else None,
+            opts["optimize"] == "makespan",
+            _progress(verbose),
+            measure=verbose or opts["fmt"] == "json",
+        )
+    out.timings = {**timings, **out.timings}
+    _report(out, opts)
+    ctx.exit(out.exit_code)
+
+
+def _report(out: Outcome, opts: dict[str, Any]) -> None:
+    if opts["verbose"]:
+        for name, seconds in out.timings.items():
+            click.echo(f"time {name}: {seconds:.3f}s", err=True)
+    text = None
+    if out.plan is not None:
+        text = write_val(out.plan)
+        if opts["plan_file"]:
+            Path(opts["plan_file"]).write_text(text)
+    if opts["fmt"] == "json":
+        click.echo(json.dumps(outcome_json(out), indent=2))
+    elif text is not None:
+        sys.stdout.write(text)
+        if out.optimal is not None:
+            state = "optimal" if out.optimal else "not proven optimal"
+            click.echo(f"; makespan {format_time(out.plan.end())} ({state} at bound {out.bound})")
+    if out.plan is None:
+        click.echo(_message(out, opts["bound_max"]), err=True)

@@ -1,0 +1,121 @@
+"""The planner as a function: encode, deepen, decode, validate (and optionally optimise).
+
+:func:`plan_task` is what ``smtplan-amao plan`` and the benchmarks call. Its outcome
+carries a status that maps one-to-one onto the documented exit codes.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+from . import ir
+from .backend_registry import make_backend
+from .decode import decode
+from .deepen import BoundRecord, deepen
+from .encode_happening import HappeningEncoder
+from .encoding_config import EncodingConfig
+from .errors import ExitCode
+from .plan import Plan
+from .validate import ValidationReport
+
+STATUS_CODES = {
+    "plan": ExitCode.OK,
+    "no-plan-in-bound": ExitCode.NO_PLAN_IN_BOUND,
+    "out-of-time": ExitCode.OUT_OF_TIME,
+    "out-of-memory": ExitCode.OUT_OF_MEMORY,
+    "solver-unknown": ExitCode.INTERNAL_ERROR,
+}
+
+
+@dataclass
+class Outcome:
+    status: str  # a key of STATUS_CODES
+    bound: int | None = None
+    plan: Plan | None = None
+    report: ValidationReport | None = None
+    records: list[BoundRecord] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+    optimal: bool | None = None  # with --optimize: proven optimal at the bound
+    reason: str = ""
+
+    @property
+    def exit_code(self) -> int:
+        return STATUS_CODES[self.status]
+
+
+def plan_task(
+    task: ir.Task,
+    config: EncodingConfig,
+    backend: str = "z3",
+    bounds: range = range(0, 31),
+    time_limit: float | None = None,
+    emit_dir: Path | None = None,
+    optimize: bool = False,
+    on_bound: Any = None,
+    measure: bool = False,
+) -> Outcome:
+    deadline = None if time_limit is None else time.time() + time_limit
+    start = time.perf_counter()
+    enc = HappeningEncoder(task, config, make_backend(backend))
+    out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
+    result = deepen(enc, bounds, deadline, emit_dir, on_bound, measure)
+    out.records = result.records
+    out.timings["encode"] = sum(r.encode_s for r in result.records)
+    out.timings["solve"] = sum(r.solve_s for r in result.records)
+    if result.status == "unknown":
+        out.status, out.reason = _unknown_status(enc, deadline)
+        return out
+    if result.status != "sat" or result.bound is None:
+        return out
+    n = result.bound
+    start = time.perf_counter()
+    plan, report = decode(task, enc, n)
+    out.timings["decode+validate"] = time.perf_counter() - start
+    out.status, out.bound, out.plan, out.report = "plan", n, plan, report
+    if optimize:
+        start = time.perf_counter()
+        out.plan, out.report, out.optimal = minimise_makespan(task, enc, n, plan, report, deadline)
+        out.timings["optimize"] = time.perf_counter() - start
+    return out
+
+
+def _unknown_status(enc: HappeningEncoder, deadline: float | None) -> tuple[str, str]:
+    reason = getattr(enc.b, "reason", "") or ""
+    if "memory" in reason:
+        return "out-of-memory", reason
+    if (deadline is not None and time.time() >= deadline - 0.05) or "timeout" in reason:
+        return "out-of-time", reason or "time limit"
+    if "cancel" in reason:
+        return "out-of-time", reason
+    return "solver-unknown", reason
+
+
+def minimise_makespan(
+    task: ir.Task,
+    enc: HappeningEncoder,
+    n: int,
+    plan: Plan,
+    report: ValidationReport,
+    deadline: float | None,
+    rounds: int = 25,
+) -> tuple[Plan, ValidationReport, bool]:
+    """Ask for a strictly earlier end until unsat (optimal at this bound) or out of rounds.
+
+    Every improved plan is decoded and validated like the first one.
+    """
+    b = enc.b
+    end = enc.happenings[n].time
+    for _ in range(rounds):
+        remaining = None if deadline is None else max(0.001, deadline - time.time())
+        better = b.cmp("<", end, b.num(Fraction(plan.end())))
+        answer = b.check([enc.end_literal(n), better], remaining)
+        if answer == "unsat":
+            return plan, report, True
+        if answer != "sat":
+            return plan, report, False
+        plan, report = decode(task, enc, n)
+    return plan, report, False

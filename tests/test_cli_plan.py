@@ -1,0 +1,135 @@
+"""``smtplan-amao plan``: output formats, files, and every exit code."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from smtplan_amao import decode as decode_module
+from smtplan_amao.cli import main
+from smtplan_amao.errors import ExitCode
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import read_plan
+from smtplan_amao.validate import validate
+
+FIX = Path(__file__).parent / "fixtures" / "validator"
+TANK = [str(FIX / "tank-domain.pddl"), str(FIX / "tank-problem.pddl")]
+ANGLE = [str(FIX / "angle-domain.pddl"), str(FIX / "angle-problem.pddl")]
+
+EXPONENTIAL = """(define (domain grow) (:requirements :fluents :time)
+  (:predicates (on)) (:functions (x))
+  (:action go :parameters () :precondition (not (on)) :effect (on))
+  (:process grow :parameters () :precondition (on) :effect (increase (x) (* #t (x)))))"""
+EXPONENTIAL_PROBLEM = """(define (problem g1) (:domain grow)
+  (:init (= (x) 1)) (:goal (> (x) 5)))"""
+
+
+def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    code = main(["plan", *args])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_plan_is_printed_and_validates(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    plan_file = tmp_path / "tank.plan"
+    code, out, _ = run([*TANK, "--plan-file", str(plan_file)], capsys)
+    assert code == ExitCode.OK
+    assert "(open)" in out and "; end" in out
+    assert plan_file.read_text() == out
+    assert validate(load_task(*TANK), read_plan(plan_file)).valid
+
+
+def test_json_output(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run([*ANGLE, "--format", "json"], capsys)
+    data = json.loads(out)
+    assert code == ExitCode.OK
+    assert data["status"] == "plan" and data["bound"] == 2
+    assert [b["result"] for b in data["bounds"]] == ["unsat", "unsat", "sat"]
+    assert all(b["variables"] > 0 and b["assertions"] > 0 for b in data["bounds"])
+    assert data["makespan"] == data["plan"]["end_time"]
+
+
+def test_optimize_makespan(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run([*TANK, "--optimize", "makespan"], capsys)
+    assert code == ExitCode.OK
+    # level rises at 2 per second from 0; the goal needs level >= 8: end 4 is optimal
+    assert "; end 4.000" in out and "(optimal at bound 1)" in out
+
+
+def test_verbose_prints_phases_and_sizes(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run([*TANK, "-v"], capsys)
+    assert code == ExitCode.OK
+    assert "bound 0: unsat" in err and "variables" in err and "time solve" in err
+
+
+def test_emit_smt2_is_deterministic(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    first, second = tmp_path / "a", tmp_path / "b"
+    for target in (first, second):
+        assert run([*ANGLE, "--emit-smt2", str(target)], capsys)[0] == ExitCode.OK
+    names = sorted(p.name for p in first.iterdir())
+    assert names == ["bound-000.smt2", "bound-001.smt2", "bound-002.smt2"]
+    for name in names:
+        assert (first / name).read_text() == (second / name).read_text()
+        assert "(check-sat)" in (first / name).read_text()
+
+
+def test_no_plan_in_bound(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run([*ANGLE, "--bound-max", "1"], capsys)
+    assert code == ExitCode.NO_PLAN_IN_BOUND
+    assert out == "" and "no plan with at most 1 happenings" in err
+
+
+def test_out_of_time(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run(
+        [*ANGLE, "--bound-min", "60", "--bound-max", "60", "--time-limit", "0.01"], capsys
+    )
+    assert code == ExitCode.OUT_OF_TIME
+    assert out == "" and "out of time" in err
+
+
+def test_input_errors(capsys: pytest.CaptureFixture[str]) -> None:
+    assert run([*TANK, "--encoding", "no-such-preset"], capsys)[0] == ExitCode.INPUT_ERROR
+    assert run([TANK[0], "missing.pddl"], capsys)[0] == ExitCode.INPUT_ERROR
+    assert run([*TANK, "--bound-min", "3", "--bound-max", "2"], capsys)[0] == ExitCode.INPUT_ERROR
+
+
+def test_unsupported_flow(write, capsys: pytest.CaptureFixture[str]) -> None:
+    domain, problem = write("d.pddl", EXPONENTIAL), write("p.pddl", EXPONENTIAL_PROBLEM)
+    code, _, err = run([str(domain), str(problem)], capsys)
+    assert code == ExitCode.UNSUPPORTED and "not polynomial in time" in err
+
+
+def test_rejected_plan_is_an_internal_error(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    real = decode_module.validate
+
+    def strict(task, plan):  # the goal made unreachable: the real validator says invalid
+        from dataclasses import replace
+
+        from smtplan_amao import ir
+
+        return real(replace(task, goal=ir.FALSE), plan)
+
+    monkeypatch.setattr(decode_module, "validate", strict)
+    code, out, err = run(TANK, capsys)
+    assert code == ExitCode.INTERNAL_ERROR
+    assert out == "" and "validator rejects" in err
+
+
+def test_out_of_memory() -> None:
+    # subprocesses: the address-space cap must not hit the test process
+    args = [*ANGLE, "--bound-min", "150", "--bound-max", "150"]
+    for limit in ("60", "220"):  # below the start-up need; exhausted while encoding
+        proc = subprocess.run(
+            [sys.executable, "-m", "smtplan_amao.cli", "plan", *args, "--memory-limit", limit],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert proc.returncode == ExitCode.OUT_OF_MEMORY, proc.stderr
+        assert "out of memory" in proc.stderr and proc.stdout == ""

@@ -1,0 +1,62 @@
+"""Deepening: incremental and fresh solvers, z3 and pysmt, presets: the same verdicts."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from smtplan_amao.backend_registry import make_backend
+from smtplan_amao.deepen import deepen
+from smtplan_amao.encode_happening import HappeningEncoder
+from smtplan_amao.encoding_config import EncodingConfig, load_preset, presets
+from smtplan_amao.errors import InputError
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.planner import plan_task
+
+FIX = Path(__file__).parent / "fixtures" / "validator"
+PROBLEMS = [("tank", "tank"), ("angle", "angle"), ("fall", "fall"), ("cascade", "cascade")]
+
+
+def verdicts(domain: str, problem: str, backend: str, config: EncodingConfig) -> list[str]:
+    task = load_task(FIX / f"{domain}-domain.pddl", FIX / f"{problem}-problem.pddl")
+    enc = HappeningEncoder(task, config, make_backend(backend))
+    return [r.result for r in deepen(enc, range(0, 4), None).records]
+
+
+@pytest.mark.parametrize(("domain", "problem"), PROBLEMS)
+def test_backends_and_incrementality_agree(domain: str, problem: str) -> None:
+    base = verdicts(domain, problem, "z3", EncodingConfig())
+    assert base[-1] == "sat"
+    assert verdicts(domain, problem, "pysmt", EncodingConfig()) == base
+    assert verdicts(domain, problem, "z3", EncodingConfig(incremental=False)) == base
+
+
+def test_step_skips_bounds() -> None:
+    task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
+    enc = HappeningEncoder(task, EncodingConfig(), make_backend("z3"))
+    result = deepen(enc, range(1, 10, 3), None)
+    assert [r.bound for r in result.records] == [1, 4]
+    assert result.status == "sat" and result.bound == 4
+
+
+def test_every_preset_loads_and_solves_the_tank() -> None:
+    registry = presets()
+    assert {"default", "one-action", "fresh-solver", "deep-cascade"} <= set(registry)
+    task = load_task(FIX / "tank-domain.pddl", FIX / "tank-problem.pddl")
+    for name, config in registry.items():
+        out = plan_task(task, config, bounds=range(0, 4))
+        assert out.status == "plan" and out.report is not None and out.report.valid, name
+
+
+def test_unknown_preset_key_is_an_input_error(tmp_path: Path) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text("actions_per_happening = 2\nspeed = 'fast'\n")
+    with pytest.raises(InputError, match="unknown keys"):
+        load_preset(path)
+
+
+def test_empty_deepening_range_is_no_plan() -> None:
+    task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 2))
+    assert out.status == "no-plan-in-bound" and out.plan is None
