@@ -110,9 +110,15 @@ def goals_met(chain: Chain, marks: list[GoalMark], state: State) -> tuple[bool |
     return tuple(out)
 
 
+def time_text(time: Num) -> str:
+    """A readable time: exact when it is a short decimal, else a 3-place float."""
+    exact = format_time(time)
+    return exact if len(exact) <= 9 and "/" not in exact else f"{to_float(time):.3f}"
+
+
 def caption_for(row: Row) -> str:
     what = list(row.actions) + [e for e in row.events if "reset" not in e]
-    text = f"t = {format_time(row.time)}"
+    text = f"t = {time_text(row.time)}"
     if row.kind == "happening" and row.happening is not None:
         text += f"  (happening {row.happening})"
     return text + ("\n" + "\n".join(what[:3]) if what else "")
@@ -150,7 +156,7 @@ def trajectory_frames(
         kind, caption, failure = row.kind, caption_for(row), None
         if row.kind == "failure":
             failure = traj.failure
-            caption = f"t = {format_time(row.time)}  FAILURE\n{traj.failure}"
+            caption = f"t = {time_text(row.time)}  FAILURE\n{traj.failure}"
         elif i == len(traj.rows) - 1:
             kind, caption = "final", caption.replace("t = ", "final, t = ", 1)
         frames.append(
@@ -159,9 +165,27 @@ def trajectory_frames(
     return frames
 
 
+def _even(items: list, count: int) -> list:
+    if len(items) <= count:
+        return items
+    if count <= 1:
+        return items[:count] if count > 0 else []
+    return [items[round(i * (len(items) - 1) / (count - 1))] for i in range(count)]
+
+
+def _inner(indices: list[int], count: int, size: int) -> list[int]:
+    """``count`` of ``indices`` (inside ``0 .. size - 1``) spread as if the ends were taken."""
+    return [i for i in _even([0, *indices, size - 1], count + 2) if 0 < i < size - 1]
+
+
 def thin(frames: list[Frame], limit: int) -> list[Frame]:
-    """At most ``limit`` frames, evenly spread, always keeping the first and the last."""
+    """At most ``limit`` frames, first and last kept; happenings (wraps, actions,
+    the failure) are kept before time samples, each kind evenly spread."""
     if limit < 2 or len(frames) <= limit:
         return frames
-    picks = sorted({round(i * (len(frames) - 1) / (limit - 1)) for i in range(limit)})
-    return [frames[i] for i in picks]
+    ends = {0, len(frames) - 1}
+    keys = [i for i in range(1, len(frames) - 1) if frames[i].kind != "sample"]
+    rest = [i for i in range(1, len(frames) - 1) if frames[i].kind == "sample"]
+    chosen = set(_inner(keys, limit - 2, len(frames)))
+    chosen |= set(_inner(rest, limit - 2 - len(chosen), len(frames)))
+    return [frames[i] for i in sorted(ends | chosen)]

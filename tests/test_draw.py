@@ -9,7 +9,7 @@ from smtplan_amao.errors import ExitCode
 from smtplan_amao.kinematics import discover_chain, end_points
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import read_plan
-from smtplan_amao.scene import Grip, goal_marks, grips, thin
+from smtplan_amao.scene import Frame, Grip, goal_marks, grips, thin
 from smtplan_amao.trajectory import angle_floats, build
 from smtplan_amao.validate import validate
 
@@ -46,9 +46,18 @@ def test_grippers_from_the_state(task, chain):
     assert grips(task, chain, after) == ()
 
 
-def test_thin_keeps_first_and_last():
-    assert thin(list(range(10)), 4) == [0, 3, 6, 9]
-    assert thin(list(range(3)), 4) == [0, 1, 2]
+def _frame(time, kind):
+    return Frame(Fraction(time), kind, "", (), (), (), ())
+
+
+def test_thin_keeps_ends_and_happenings_first():
+    samples = [_frame(t, "sample") for t in range(10)]
+    assert [f.time for f in thin(samples, 4)] == [0, 3, 6, 9]
+    assert thin(samples[:3], 4) == samples[:3]
+    mixed = samples[:]
+    mixed[4] = _frame(4, "happening")  # a wrap between samples survives thinning
+    assert [f.time for f in thin(mixed, 3)] == [0, 4, 9]
+    assert [f.time for f in thin(mixed, 5)] == [0, 3, 4, 6, 9]
 
 
 def _frames(task, chain, plan, **kw):
