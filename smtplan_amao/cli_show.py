@@ -147,7 +147,9 @@ def trajectory(
 
     task, chain, report = _load(domain, problem, plan_file, horizontal_plane, vertical_plane)
     assert report is not None
-    text = tr.render(tr.build(task, report, chain, _exact(step, "--step")), fmt)
+    traj = tr.build(task, report, chain, _exact(step, "--step"))
+    traj.meta = {"domain": domain, "problem": problem, "plan": plan_file}
+    text = tr.render(traj, fmt)
     if out is None:
         click.echo(text, nl=not text.endswith("\n"))
     else:

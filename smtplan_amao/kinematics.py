@@ -34,6 +34,11 @@ from .roots import Num, to_float
 ANGLE_FUNCTION = "angle"
 HORIZONTAL_NAMES = ("h", "horizontal", "hor", "xy", "xaxes", "x", "yaxes", "y")
 VERTICAL_NAMES = ("v", "vertical", "ver", "vert", "zaxes", "z")
+CONVENTION = (
+    "degrees; horizontal angle: azimuth from +x towards +y; vertical angle: from straight "
+    "down (0 = 360, rest under gravity) towards the azimuth, 90 horizontal, 180 up along z; "
+    "links drawn base first, base link from the origin"
+)
 Point = tuple[float, float, float]
 _ATOM = re.compile(r"^\((\S+)((?:\s+\S+)*)\)$")
 

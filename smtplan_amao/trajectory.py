@@ -22,7 +22,7 @@ from typing import Any
 
 from . import ir
 from .evaluate import State
-from .kinematics import Chain
+from .kinematics import CONVENTION, Chain
 from .plan import format_time
 from .roots import Num, compare, num_str, to_float
 from .validate import ValidationReport, state_at
@@ -128,6 +128,7 @@ def to_json(traj: Trajectory) -> str:
         "links": list(traj.chain.links),
         "base": traj.chain.links[0],
         "planes": {"horizontal": traj.chain.horizontal, "vertical": traj.chain.vertical},
+        "convention": CONVENTION,
         "valid": traj.valid,
         "failure": traj.failure,
         "end_time": format_time(traj.end_time),

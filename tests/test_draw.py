@@ -109,8 +109,12 @@ def test_png_grid_size(task, chain, tmp_path):
 
 def test_gif_frame_count_and_size(task, chain, tmp_path):
     draw, _, _ = _frames(task, chain, None)
-    frames, marks = draw.gif_frames(task, chain, report_of(task, VALID), Fraction(1))
+    report = report_of(task, VALID)
+    frames, marks = draw.gif_frames(task, chain, report, Fraction(1))
     assert [f.time for f in frames] == [0, Fraction(1, 2), 1, 2, 3, 4]  # steps + the wrap
+    traj = build(task, report, chain, Fraction(1))
+    for frame, row in zip(frames, traj.rows, strict=True):
+        assert frame.points == tuple(end_points(traj.angles(row), 1.0))
     out = tmp_path / "plan.gif"
     assert draw.write_gif(frames, marks, chain, out, 1.0) == 6
     from PIL import Image
