@@ -131,10 +131,10 @@ def witnesses_for(task: BaseTask, grid: Grid, tmp: Path) -> dict[str, Plan]:
     for variant in grid.variants():
         tasks = {
             f: load_text_task(domain_path(variant, f), problem_text(task, variant, f), tmp)
-            for f in FORMULATIONS
+            for f in grid.formulations
         }
         try:
-            plan = construct(tasks["modified"], task, variant)
+            plan = construct(tasks.get("modified") or next(iter(tasks.values())), task, variant)
             check(tasks, plan)
         except NoWitness as exc:
             raise NoWitness(f"{variant.name}: {exc}") from None
