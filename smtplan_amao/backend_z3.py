@@ -22,11 +22,14 @@ class Z3Backend:
 
     def __init__(self) -> None:
         self.ctx = z3.Context()
-        self.solver = z3.Solver(ctx=self.ctx)
+        self.solver = self._new_solver()
         self.assertions: list[Term] = []
         self.reason = ""  # why the last check was unknown
         self.true = z3.BoolVal(True, self.ctx)
         self.false = z3.BoolVal(False, self.ctx)
+
+    def _new_solver(self) -> z3.Solver:
+        return z3.Solver(ctx=self.ctx)
 
     # -- terms ----------------------------------------------------------------
     def real(self, name: str) -> Term:
@@ -91,7 +94,7 @@ class Z3Backend:
 
     def reset(self) -> None:
         """Drop every assertion (a fresh solver, same terms)."""
-        self.solver = z3.Solver(ctx=self.ctx)
+        self.solver = self._new_solver()
         self.assertions = []
 
     def check(self, assumptions: Sequence[Term], timeout_s: float | None) -> str:

@@ -45,48 +45,86 @@ def read_plan(enc: HappeningEncoder, n: int) -> tuple[Plan, bool]:
     return Plan(steps=steps, end_time=end), exact
 
 
-def _acting(enc: HappeningEncoder, n: int) -> list[int]:
+Pattern = list[list[bool]]  # per slot, per action: chosen?
+Entry = tuple[Pattern, Any, str]  # actions, time value (None: free), rounding mode
+
+
+def _snapshot(enc: HappeningEncoder, n: int) -> list[tuple[Pattern, Any]]:
+    b = enc.b
     return [
-        i
-        for i, hv in enumerate(enc.happenings[: n + 1])
-        if i > 0 and any(enc.b.value(var) is True for slot in hv.slots for _, var in slot)
+        ([[b.value(v) is True for _, v in slot] for slot in hv.slots], b.value(hv.time))
+        for hv in enc.happenings[: n + 1]
     ]
 
 
-def _fixings(enc: HappeningEncoder, n: int, m: int, den: int) -> list[Any]:
-    """The model's actions kept; acting times rounded to ``1/den``; the end (at ``m``) up."""
+def _layouts(snap: list[tuple[Pattern, Any]]) -> list[list[Entry]]:
+    """The model's schedule with rational times; then, around the first irrational acting
+    (or end) happening, a free happening (the event at the irrational instant) inserted
+    before it (its actions rounded up) or after it (rounded down)."""
+    last = len(snap) - 1
+    empty = [[False] * len(slot) for slot in snap[0][0]]
+    base: list[Entry] = []
+    for i, (pattern, value) in enumerate(snap):
+        acting = i > 0 and any(any(slot) for slot in pattern)
+        mode = "up" if i == last else "near"
+        base.append((pattern, value if acting or i == last else None, mode))
+    layouts = [base]
+    irrational = [i for i, e in enumerate(base) if e[1] is not None and not _rational(e[1])]
+    if irrational:
+        j = irrational[0]
+        pattern, value, _ = base[j]
+        free: Entry = (empty, None, "near")
+        layouts.append(base[:j] + [free, (pattern, value, "up")] + base[j + 1 :])
+        if j < last:
+            layouts.append(base[:j] + [(pattern, value, "down"), free] + base[j + 1 :])
+    return layouts
+
+
+def _rational(value: Any) -> bool:
+    return isinstance(value, Fraction)
+
+
+def _round(value: Any, den: int, mode: str) -> Fraction:
+    if _rational(value):
+        return value
+    if mode == "up":
+        return Fraction(math.ceil(Fraction(value) * den), den)
+    if mode == "down":
+        return Fraction(math.floor(Fraction(value) * den), den)
+    return Fraction(value).limit_denominator(den)
+
+
+def _assumptions(enc: HappeningEncoder, layout: list[Entry], den: int) -> list[Any]:
     b = enc.b
-    out = []
-    for hv in enc.happenings[: n + 1]:
-        for slot in hv.slots:
-            out.extend(var if b.value(var) is True else b.not_(var) for _, var in slot)
-    for i in _acting(enc, n):
-        approx = Fraction(b.value(enc.happenings[i].time)).limit_denominator(den)
-        out.append(b.cmp("=", enc.happenings[i].time, b.num(approx)))
-    end = Fraction(b.value(enc.happenings[n].time))
-    up = Fraction(math.ceil(end * den), den)
-    out.append(b.cmp("=", enc.happenings[m].time, b.num(up)))
+    while len(enc.happenings) < len(layout):
+        enc.extend()
+    out = [enc.end_literal(len(layout) - 1)]
+    for hv, (pattern, value, mode) in zip(enc.happenings, layout, strict=False):
+        for slot, chosen in zip(hv.slots, pattern, strict=True):
+            out.extend(v if c else b.not_(v) for (_, v), c in zip(slot, chosen, strict=True))
+        if value is not None:
+            out.append(b.cmp("=", hv.time, b.num(_round(value, den, mode))))
     return out
 
 
-def rationalise(enc: HappeningEncoder, n: int) -> tuple[Plan, int] | None:
-    """Re-solve with the model's actions kept and their times and the end fixed to rationals.
+def rationalise(enc: HappeningEncoder, n: int, rounds: int = 3) -> tuple[Plan, int] | None:
+    """Re-solve with the model's actions kept and their times fixed to nearby rationals.
 
-    First at bound ``n``; then at ``n + 1``, where an irrational last happening (an
-    event) can stay and the end comes a little later. Returns the plan and its bound.
+    Tries the layouts of :func:`_layouts` at finer and finer roundings; a new model
+    that is still irrational elsewhere is rationalised again (a few rounds at most).
+    Returns the plan and the bound it was found at, or None.
     """
-    snapshot = {den: _fixings(enc, n, n, den) for den in DENOMINATORS}
-    if len(enc.happenings) <= n + 1:
-        enc.extend()
-    b = enc.b
-    quiet = [b.not_(var) for slot in enc.happenings[n + 1].slots for _, var in slot]
-    later = {den: _fixings(enc, n, n + 1, den) + quiet for den in DENOMINATORS}
-    for m, table in ((n, snapshot), (n + 1, later)):
+    for layout in _layouts(_snapshot(enc, n)):
+        m = len(layout) - 1
         for den in DENOMINATORS:
-            if b.check([enc.end_literal(m), *table[den]], None) == "sat":
-                plan, exact = read_plan(enc, m)
-                if exact:
-                    return plan, m
+            if enc.b.check(_assumptions(enc, layout, den), None) != "sat":
+                continue
+            plan, exact = read_plan(enc, m)
+            if exact:
+                return plan, m
+            deeper = rationalise(enc, m, rounds - 1) if rounds > 1 else None
+            if deeper is not None:
+                return deeper
     return None
 
 
