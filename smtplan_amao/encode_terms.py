@@ -14,6 +14,7 @@ active on an interval when its precondition holds ``right`` at the interval's st
 
 from __future__ import annotations
 
+import itertools
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -42,6 +43,9 @@ class SymState:
         return SymState({**self.values, **changed})
 
 
+_SERIAL = itertools.count(1)
+
+
 @dataclass
 class Motion:
     """The flow used for right limits: the vector field and the activity terms."""
@@ -50,6 +54,7 @@ class Motion:
     acts: dict[str, Term]  # act symbol -> Boolean term
     derivatives: dict[Poly, list[Poly]]
     depth: int
+    serial: int = field(default_factory=lambda: next(_SERIAL))  # a memo key, never reused
 
     def chain(self, poly: Poly) -> list[Poly]:
         """``[D(p), D^2(p), ...]`` up to the first zero (at most ``depth`` long)."""
@@ -100,7 +105,7 @@ class Conditions:
             names = tuple(sorted(_read_names(cond, motion.field if motion else {})))
             self.vars[id(cond)] = names
         terms = tuple(id(state.values.get(n)) for n in names)
-        return (kind, id(cond), id(motion) if motion else 0, terms)
+        return (kind, id(cond), motion.serial if motion else 0, terms)
 
     def lookup(self, state: SymState, tau: Term | None = None) -> Callable[[str], Term]:
         def get(name: str) -> Term:
@@ -115,7 +120,7 @@ class Conditions:
         return get
 
     def value(self, poly: Poly, state: SymState, motion: Motion | None = None) -> Term:
-        key = (poly, id(motion))
+        key = (poly, motion.serial if motion else 0)
         if key not in state.memo:
             acts = motion.acts if motion else {}
             state.memo[key] = poly_term(self.b, poly, self.lookup(state), acts)
@@ -170,8 +175,11 @@ class Conditions:
         if key not in self.memo:
             exact = self.holds(cond, state)
             right = None if motion is None else self.holds(cond, state, motion)
-            self.memo[key] = exact if right is None else self.b.or_([exact, right])
-        return self.memo[key]
+            term = exact if right is None else self.b.or_([exact, right])
+            # the key holds ids of terms: keep them alive so that no id is ever reused
+            alive = tuple(state.values.get(n) for n in self.vars[id(cond)])
+            self.memo[key] = (term, alive, cond)
+        return self.memo[key][0]
 
 
 def _read_names(cond: ir.Condition, field: dict[str, Poly]) -> set[str]:
