@@ -16,6 +16,11 @@ from .simplify import conj, disj, negate
 Binding = dict[str, str]
 
 
+def bound_name(ref: S.PredRef | S.FluentRef, binding: Binding) -> str:
+    """The ground name of an atom or fluent term under a binding of its variables."""
+    return ground_name(ref.name, tuple(binding.get(a, a) for a in ref.args))
+
+
 class _Undefined(Exception):
     """A static function without an initial value was read."""
 
@@ -67,14 +72,14 @@ class Grounder:
     def _static_ok(self, atom: S.PredRef, binding: Binding) -> bool:
         if any(a.startswith("?") and a not in binding for a in atom.args):
             return True
-        return ground_name(atom.name, tuple(binding.get(a, a) for a in atom.args)) in self.facts
+        return bound_name(atom, binding) in self.facts
 
     # -- formulas -------------------------------------------------------------
     def condition(self, f: S.Formula, b: Binding) -> ir.Condition:
         if isinstance(f, S.Constant):
             return ir.Truth(f.value)
         if isinstance(f, S.PredRef):
-            name = ground_name(f.name, tuple(b.get(a, a) for a in f.args))
+            name = bound_name(f, b)
             if f.name in self.dynamic_preds:
                 return ir.Atom(name)
             return ir.Truth(name in self.facts)
@@ -115,7 +120,7 @@ class Grounder:
         if isinstance(e, S.Num):
             return Poly.const(e.value)
         if isinstance(e, S.FluentRef):
-            name = ground_name(e.name, tuple(b.get(a, a) for a in e.args))
+            name = bound_name(e, b)
             if e.name in self.dynamic_funcs:
                 return Poly.var(name)
             if name not in self.values:
@@ -154,12 +159,7 @@ class Grounder:
         out: list[ir.Effect] = []
         for item in items:
             if isinstance(item, S.Literal_):
-                out.append(
-                    ir.BoolEffect(
-                        ground_name(item.atom.name, tuple(b.get(a, a) for a in item.atom.args)),
-                        item.positive,
-                    )
-                )
+                out.append(ir.BoolEffect(bound_name(item.atom, b), item.positive))
             elif isinstance(item, S.Assignment):
                 out.append(
                     ir.NumericEffect(
@@ -188,7 +188,7 @@ class Grounder:
         return effects if cond == ir.TRUE else [ir.ConditionalEffect(cond, tuple(effects))]
 
     def _fluent(self, ref: S.FluentRef, b: Binding) -> str:
-        return ground_name(ref.name, tuple(b.get(a, a) for a in ref.args))
+        return bound_name(ref, b)
 
     def _defined(self, e: S.NumExpr, b: Binding) -> Poly:
         try:

@@ -60,6 +60,20 @@ def head_of(node: SList) -> str | None:
     return node.items[0].text if node.items and isinstance(node.items[0], SAtom) else None
 
 
+def sections(root: SList, ctx: Context, allowed: tuple[str, ...], what: str, example: str):
+    """Yield ``(keyword, list)`` for each section after ``(define (KIND NAME)``."""
+    for section in root.items[2:]:
+        lst = expect_list(section, ctx, f"a {what} section such as '{example}'")
+        key = head_of(lst)
+        if key not in allowed:
+            raise ctx.error(
+                f"unknown {what} section",
+                lst.items[0] if lst.items else lst,
+                expected="one of " + ", ".join(allowed),
+            )
+        yield key, lst
+
+
 def expect_name(node: SExpr, ctx: Context, what: str) -> SAtom:
     atom = expect_atom(node, ctx, what)
     if atom.text.startswith(("?", ":", "-")) or atom.text[0].isdigit():

@@ -11,6 +11,7 @@ from .read_common import (
     expect_name,
     head_of,
     read_typed_list,
+    sections,
 )
 from .read_formula import Scope, read_condition, read_effects
 from .sexp import SList, read_single
@@ -44,15 +45,7 @@ def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
     domain = S.Domain(name=name, filename=filename)
     ctx = Context((f"domain {name}",), ctx.warnings)
     saw_requirements = False
-    for section in root.items[2:]:
-        lst = expect_list(section, ctx, "a domain section such as '(:predicates ...)'")
-        key = head_of(lst)
-        if key not in SECTIONS:
-            raise ctx.error(
-                "unknown domain section",
-                lst.items[0] if lst.items else lst,
-                expected="one of " + ", ".join(SECTIONS),
-            )
+    for key, lst in sections(root, ctx, SECTIONS, "domain", "(:predicates ...)"):
         saw_requirements |= key == ":requirements"
         _read_section(domain, key, lst, ctx)
     if not saw_requirements:

@@ -11,6 +11,7 @@ from .read_common import (
     expect_name,
     head_of,
     read_typed_list,
+    sections,
 )
 from .read_domain import _read_header, read_root
 from .read_formula import Scope, parse_number, read_args, read_condition, read_num
@@ -24,35 +25,27 @@ def read_problem(text: str, filename: str, domain: S.Domain, ctx: Context) -> S.
     name = _read_header(root, Context(("problem",), ctx.warnings), "problem")
     pctx = Context((f"problem {name}",), ctx.warnings)
     problem = S.Problem(name=name, domain_name="", filename=filename)
-    sections = {}
-    for section in root.items[2:]:
-        lst = expect_list(section, pctx, "a problem section such as '(:init ...)'")
-        key = head_of(lst)
-        if key not in SECTIONS:
-            raise pctx.error(
-                "unknown problem section",
-                lst.items[0] if lst.items else lst,
-                expected="one of " + ", ".join(SECTIONS),
-            )
+    found = {}
+    for key, lst in sections(root, pctx, SECTIONS, "problem", "(:init ...)"):
         if key == ":constraints":
             raise pctx.unsupported("problem :constraints", lst)
-        sections[key] = lst
-    _read_domain_ref(problem, sections, domain, pctx)
-    if ":requirements" in sections:
+        found[key] = lst
+    _read_domain_ref(problem, found, domain, pctx)
+    if ":requirements" in found:
         problem.requirements = tuple(
-            expect_atom(r, pctx, "a requirement").text for r in sections[":requirements"].items[1:]
+            expect_atom(r, pctx, "a requirement").text for r in found[":requirements"].items[1:]
         )
-    scope = _read_objects(problem, sections.get(":objects"), domain, pctx.enter("objects"))
-    if ":init" in sections:
-        _read_init(problem, sections[":init"], scope, pctx.enter("init"))
-    if ":goal" not in sections:
+    scope = _read_objects(problem, found.get(":objects"), domain, pctx.enter("objects"))
+    if ":init" in found:
+        _read_init(problem, found[":init"], scope, pctx.enter("init"))
+    if ":goal" not in found:
         raise pctx.error("problem has no :goal", root, expected="(:goal condition)", found="none")
-    goal = sections[":goal"]
+    goal = found[":goal"]
     if len(goal.items) != 2:
         raise pctx.error("malformed :goal", goal, expected="(:goal condition)")
     problem.goal = read_condition(goal.items[1], pctx.enter("goal"), scope)
-    if ":metric" in sections:
-        problem.metric = _read_metric(sections[":metric"], scope, pctx.enter("metric"))
+    if ":metric" in found:
+        problem.metric = _read_metric(found[":metric"], scope, pctx.enter("metric"))
     return problem
 
 

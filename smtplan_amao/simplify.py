@@ -10,31 +10,27 @@ _NEGATED = {"<": ">=", "<=": ">", "=": "!=", "!=": "=", ">=": "<", ">": "<="}
 
 
 def conj(parts: Iterable[ir.Condition]) -> ir.Condition:
-    items: list[ir.Condition] = []
-    for p in parts:
-        if p == ir.FALSE:
-            return ir.FALSE
-        if isinstance(p, ir.And):
-            items.extend(p.items)
-        elif p != ir.TRUE and p not in items:
-            items.append(p)
-    if not items:
-        return ir.TRUE
-    return items[0] if len(items) == 1 else ir.And(tuple(items))
+    return _junction(parts, ir.And, absorbing=ir.FALSE)
 
 
 def disj(parts: Iterable[ir.Condition]) -> ir.Condition:
+    return _junction(parts, ir.Or, absorbing=ir.TRUE)
+
+
+def _junction(parts: Iterable[ir.Condition], kind: type, absorbing: ir.Truth) -> ir.Condition:
+    """Flatten nested ``kind``, drop the neutral constant, stop at the absorbing one."""
+    neutral = ir.Truth(not absorbing.value)
     items: list[ir.Condition] = []
     for p in parts:
-        if p == ir.TRUE:
-            return ir.TRUE
-        if isinstance(p, ir.Or):
-            items.extend(p.items)
-        elif p != ir.FALSE and p not in items:
+        if p == absorbing:
+            return absorbing
+        if isinstance(p, kind):
+            items.extend(i for i in p.items if i not in items)
+        elif p != neutral and p not in items:
             items.append(p)
     if not items:
-        return ir.FALSE
-    return items[0] if len(items) == 1 else ir.Or(tuple(items))
+        return neutral
+    return items[0] if len(items) == 1 else kind(tuple(items))
 
 
 def negate(c: ir.Condition) -> ir.Condition:
