@@ -1,0 +1,266 @@
+"""bench / report / ablate: studies end to end, resuming, failing planners, Dask, ENHSP."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+
+from smtplan_amao.bench_runs import execute, parse_planner
+from smtplan_amao.bench_spawn import Limits
+from smtplan_amao.bench_study import Study, load_suite, read_records, run_study
+from smtplan_amao.cli import main
+
+PY = sys.executable
+SCRIPTS = {
+    # copies the generator's witness (a valid plan) to the plan file
+    "witness.py": (
+        "import sys, pathlib\n"
+        "problem, plan = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])\n"
+        "suite = problem.parents[3]\n"
+        "witness = suite / 'witnesses' / problem.parent.name / (problem.stem + '.plan')\n"
+        "plan.write_text(witness.read_text())\n"
+    ),
+    # claims a plan cut short after its first step
+    "short.py": (
+        "import sys, pathlib\n"
+        "problem, plan = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])\n"
+        "suite = problem.parents[3]\n"
+        "witness = suite / 'witnesses' / problem.parent.name / (problem.stem + '.plan')\n"
+        "plan.write_text(witness.read_text().splitlines()[0] + '\\n; end 1\\n')\n"
+    ),
+    "crash.py": "import sys\nsys.stderr.write('boom: segfault simulated\\n')\nsys.exit(3)\n",
+    "hang.py": "import time\ntime.sleep(60)\n",
+    "spin.py": "while True:\n    pass\n",
+    "hog.py": "blocks = [bytearray(50 * 2**20) for _ in range(40)]\n",
+    "noplan.py": "print('no plan found')\n",
+}
+
+
+@pytest.fixture(scope="module")
+def suite(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Four NoG problems (3 links, two tasks, both formulations) with witnesses."""
+    out = tmp_path_factory.mktemp("suite")
+    args = [
+        "generate",
+        "--out",
+        str(out),
+        "--links",
+        "3",
+        "--tasks",
+        "2",
+        "--mcu",
+        "",
+        "--mcua",
+        "",
+    ]
+    assert main(args) == 0
+    for name, text in SCRIPTS.items():
+        (out / name).write_text(text)
+    return out
+
+
+def cmd(suite: Path, script: str) -> str:
+    return f"cmd:{PY} {suite / script} {{problem}} {{plan}}"
+
+
+def test_parse_planner_names() -> None:
+    assert parse_planner("smtplan:no-cone").config == "no-cone"
+    assert parse_planner("smtplan").config == "default"
+    spec = parse_planner("enhsp-0.10:gbfs-hadd")
+    assert (spec.kind, spec.jar, spec.config) == ("enhsp", "enhsp-0.10", "gbfs-hadd")
+    assert parse_planner("enhsp:default").jar == "enhsp-0.15"
+    spec = parse_planner("enhsp@/opt/x/enhsp.jar:opt-blind")
+    assert (spec.jar, spec.config) == ("/opt/x/enhsp.jar", "opt-blind")
+    with pytest.raises(ValueError):
+        parse_planner("lpg:fast")
+    with pytest.raises(ValueError):
+        parse_planner("cmd:planner --no-placeholders")
+
+
+def test_load_suite_reads_manifest_and_filters(suite: Path) -> None:
+    problems = load_suite(suite)
+    assert len(problems) == 4
+    assert all(Path(p.domain).is_file() and Path(p.problem).is_file() for p in problems)
+    modified = load_suite(suite / "manifest.csv", {"formulation": "modified", "task": "2"})
+    assert [p.id for p in modified] == ["problems/modified/nog/n03-t2.pddl"]
+    assert modified[0].params["links"] == 3
+
+
+@pytest.mark.parametrize(
+    ("script", "limits", "claimed"),
+    [
+        ("crash.py", Limits(10, 512), "crashed"),
+        ("hang.py", Limits(10, 512, wall_s=1.5), "timeout"),
+        ("spin.py", Limits(1, 512), "timeout"),
+        ("hog.py", Limits(10, 400), "memout"),
+        ("noplan.py", Limits(10, 512), "unsolvable"),
+    ],
+)
+def test_failing_planner_is_recorded(suite: Path, script: str, limits: Limits, claimed: str):
+    problem = load_suite(suite)[0]
+    record = execute(cmd(suite, script), problem, limits, use_val=False)
+    assert (record["claimed"], record["status"]) == (claimed, claimed), record["reason"]
+    assert record["plan"] is None and record["wall_s"] < 15
+
+
+def test_rejected_plan_counts_as_unsolved(suite: Path) -> None:
+    problem = load_suite(suite)[0]
+    record = execute(cmd(suite, "short.py"), problem, Limits(10, 1024), use_val=False)
+    assert record["claimed"] == "solved" and record["status"] == "rejected"
+    assert record["ours"]["verdict"] == "invalid" and "goal" in record["ours"]["reason"]
+
+
+def test_study_end_to_end_with_report_and_plot(suite: Path, tmp_path: Path) -> None:
+    results, out = tmp_path / "runs.jsonl", tmp_path / "report"
+    args = [
+        "bench",
+        str(suite),
+        "--planner",
+        cmd(suite, "witness.py"),
+        "--planner",
+        cmd(suite, "short.py"),
+        "--results",
+        str(results),
+        "--cpu-limit",
+        "10",
+        "--memory-limit",
+        "1024",
+        "--jobs",
+        "2",
+        "--quiet",
+        "--report",
+        str(out),
+    ]
+    assert main(args) == 0
+    records = read_records(results)
+    assert len(records) == 8 and len({r["key"] for r in records}) == 8
+    witness = [r for r in records if "witness.py" in r["planner"]]
+    assert all(r["status"] == "solved" and r["plan_length"] > 0 for r in witness)
+    for field in ("cpu_s", "wall_s", "peak_mb", "makespan", "params", "ours", "val", "limits"):
+        assert field in witness[0]
+    text = (out / "report.md").read_text()
+    assert "| Modified NoG |" in text and "3 links" in text and "100%" in text
+    assert "claimed solved" in text and "Wilcoxon" in text
+    assert (out / "par10.png").stat().st_size > 1000
+    assert text.count("claimed solved |") >= 1  # the short plans are listed as disagreements
+    assert "goal does not hold" in text
+    assert (tmp_path / "runs.jsonl.meta.json").is_file()
+
+
+def test_killed_study_resumes_without_repeating_or_losing(suite: Path, tmp_path: Path) -> None:
+    results = tmp_path / "runs.jsonl"
+    planners = [cmd(suite, "witness.py"), cmd(suite, "noplan.py")]
+    study = Study(load_suite(suite), planners, results, Limits(10, 1024), use_val=False)
+
+    def kill_after_three(record: dict) -> None:
+        if len(read_records(results)) == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(study, progress=kill_after_three)
+    with results.open("a") as handle:  # a record cut short by the kill
+        handle.write('{"key": "half a line')
+    assert run_study(study) == 5
+    lines = [json.loads(line) for line in results.read_text().splitlines() if line.endswith("}")]
+    assert len(lines) == 8 and len({r["key"] for r in lines}) == 8
+    assert run_study(study) == 0
+
+
+def test_resuming_with_other_limits_is_refused(suite: Path, tmp_path: Path) -> None:
+    base = [
+        "bench",
+        str(suite),
+        "--planner",
+        cmd(suite, "noplan.py"),
+        "--results",
+        str(tmp_path / "r.jsonl"),
+        "--quiet",
+        "--no-val",
+        "--max-problems",
+        "1",
+    ]
+    assert main([*base, "--cpu-limit", "10"]) == 0
+    assert main([*base, "--cpu-limit", "20"]) == 30
+
+
+def test_dask_local_cluster(suite: Path, tmp_path: Path) -> None:
+    distributed = pytest.importorskip("distributed", reason="dask[distributed] not installed")
+    study = Study(
+        load_suite(suite)[:2],
+        [cmd(suite, "witness.py")],
+        tmp_path / "d.jsonl",
+        Limits(10, 1024),
+        use_val=False,
+    )
+    cluster = distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+    )
+    with cluster, distributed.Client(cluster) as client:
+        assert run_study(study, scheduler=client) == 2
+    assert all(r["status"] == "solved" for r in read_records(study.results))
+
+
+def test_report_wilcoxon_and_ablation_on_made_up_records(tmp_path: Path) -> None:
+    pytest.importorskip("scipy", reason="scipy not installed")
+    from smtplan_amao.bench_ablate import ablation_text
+    from smtplan_amao.bench_compare import wilcoxon_section
+
+    records = []
+    for task in range(1, 9):
+        for form, cpu in (("original", 5.0 + task), ("modified", 1.0 + task / 10)):
+            for preset, factor in (("default", 1), ("no-cone", 3)):
+                params = {"formulation": form, "gravity": "nog", "links": 3, "task": task}
+                size = 100 * factor
+                records.append(
+                    {
+                        "key": f"{preset}{form}{task}",
+                        "planner": f"smtplan:{preset}",
+                        "problem": f"{form}/{task}",
+                        "params": params,
+                        "status": "solved",
+                        "claimed": "solved",
+                        "cpu_s": cpu * factor,
+                        "limits": {"cpu_s": 60},
+                        "bounds": [
+                            {
+                                "bound": 1,
+                                "encode_s": 0.1,
+                                "solve_s": 0.2,
+                                "variables": size,
+                                "assertions": 2 * size,
+                            }
+                        ],
+                    }
+                )
+    text = wilcoxon_section(records)
+    assert "Modified faster" in text and "0.0078" in text
+    ablation = ablation_text(records)
+    assert "cone_of_influence = False" in ablation and "PAR10 x3.00" in ablation
+    assert "| 300 / 600 | 3.00 |" in ablation
+
+
+def test_smtplan_planner_in_a_study(suite: Path) -> None:
+    problem = load_suite(suite, {"formulation": "modified", "task": "1"})[0]
+    record = execute("smtplan:default", problem, Limits(60, 2048), use_val=False)
+    assert record["status"] == "solved", record["reason"]
+    assert record["bound"] >= 1 and record["bounds"][-1]["result"] == "sat"
+
+
+@pytest.mark.skipif(shutil.which("java") is None, reason="ENHSP needs Java: no java on PATH")
+@pytest.mark.parametrize("jar", ["enhsp-0.10", "enhsp-0.15"])
+def test_enhsp_in_a_study(suite: Path, jar: str) -> None:
+    from smtplan_amao.bench_runs import check_planner
+
+    why = check_planner(parse_planner(f"{jar}:default"))
+    if why:
+        pytest.skip(why)
+    problem = load_suite(suite, {"formulation": "modified", "task": "1"})[0]
+    record = execute(f"{jar}:default", problem, Limits(60, 1024), use_val=False)
+    assert record["claimed"] in ("solved", "unsolvable", "timeout"), record["reason"]
+    if record["claimed"] == "solved":
+        assert record["ours"]["verdict"] in ("valid", "invalid")
+        assert record["figures"]["expanded_nodes"] is not None
