@@ -237,12 +237,16 @@ def _local(args: list[tuple], jobs: int) -> Iterable[dict[str, Any]]:
     if jobs == 1:
         yield from (run_task(*a) for a in args)
         return
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    with ProcessPoolExecutor(jobs) as pool:
+    pool = ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"))
+    try:
         futures = [pool.submit(run_task, *a) for a in args]
         for future in as_completed(futures):
             yield future.result()
+    finally:  # interrupted: runs not started are dropped (the next command does them)
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _dask(args: list[tuple], scheduler: str | object) -> Iterable[dict[str, Any]]:
@@ -250,10 +254,11 @@ def _dask(args: list[tuple], scheduler: str | object) -> Iterable[dict[str, Any]
     from distributed import Client, as_completed
 
     client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    futures = [client.submit(run_task, *a, pure=False) for a in args]
     try:
-        futures = [client.submit(run_task, *a, pure=False) for a in args]
         for future in as_completed(futures):
             yield future.result()
     finally:
+        client.cancel(futures)
         if client is not scheduler:
             client.close()

@@ -15,7 +15,7 @@ from typing import Any
 
 import click
 
-from .bench_runs import check_planner, parse_planner
+from .bench_runs import check_planner, parse_planner, run_key
 from .bench_spawn import Limits
 from .bench_study import Study, load_suite, pending, read_records, run_study
 from .errors import InputError
@@ -116,7 +116,9 @@ def execute_study(study: Study, opts: dict[str, Any]) -> None:
     except ValueError as exc:
         raise InputError(str(exc)) from None
     total, todo = len(study.runs()), len(pending(study))
-    solved = sum(r.get("status") == "solved" for r in read_records(study.results))
+    keys = {run_key(pl, p.id) for pl, p in study.runs()}
+    records = read_records(study.results)
+    solved = sum(r.get("status") == "solved" for r in records if r["key"] in keys)
     click.echo(
         f"{len(study.problems)} problems x {len(study.planners)} planners: "
         f"{total} runs, {total - todo} already in {study.results}",
