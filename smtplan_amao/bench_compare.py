@@ -77,6 +77,7 @@ def plot_par10(records: list[Record], path: Path) -> Path | None:
     fig, ax = plt.subplots(figsize=(6, 4))
     for name, points in data.items():
         ax.plot(list(points), list(points.values()), marker="o", label=name)
+    ax.set_xticks(sorted({k for points in data.values() for k in points}))
     ax.set_xlabel("number of links")
     ax.set_ylabel("PAR10 (CPU s)")
     ax.set_yscale("log")
