@@ -22,9 +22,15 @@ from . import ir
 from .amao_problem import MANIPULATION_SPEED, BaseTask, Goal, Variant
 from .plan import Plan, PlanStep
 from .roots import Num, compare, normalize, to_float
-from .validate import simulate, validate
+from .validate import MAX_HAPPENINGS, simulate, validate
 
 GAP = Fraction(1, 10)  # seconds between a stop and the next start (no simultaneous steps)
+# MCUA with 12 or more links: an instant at which gravity stops is a root whose algebraic
+# degree doubles when it depends on an earlier irrational instant, and the exact
+# simulation soon becomes infeasible; such waits are refused (deterministically) as soon
+# as an instant's exact text is longer than this.
+GUARDED_LINKS = 12
+MAX_TIME_TEXT = 60
 
 
 class NoWitness(Exception):
@@ -43,21 +49,31 @@ def _horizon(task: BaseTask, variant: Variant) -> Fraction:
 
 
 def _settle(
-    task: ir.Task, steps: list[PlanStep], t0: Fraction, horizon: Fraction
+    task: ir.Task, steps: list[PlanStep], t0: Fraction, horizon: Fraction, guarded: bool
 ) -> tuple[Num, ir.Task]:
     """Simulate ``steps`` (absolute times) from ``task``'s initial state, taken at ``t0``,
-    until no process is active; return that instant and the task restarted there."""
+    until no process is active; return that instant and the task restarted there.
+
+    ``guarded``: simulate one more happening at a time and refuse the task as soon as an
+    instant needs nested radicals (see MAX_TIME_TEXT), before exact arithmetic explodes."""
     shifted = [PlanStep(s.time - t0, s.action) for s in steps]
-    end = (shifted[-1].time if shifted else Fraction(0)) + horizon
-    report = simulate(task, Plan(shifted, end_time=end))
+    last = shifted[-1].time if shifted else Fraction(0)
+    plan = Plan(shifted, end_time=last + horizon)
+    cap = len(shifted) + 2 if guarded else MAX_HAPPENINGS
+    while True:
+        report = simulate(task, plan, max_happenings=cap)
+        if guarded and max(len(str(h.time)) for h in report.happenings) > MAX_TIME_TEXT:
+            raise NoWitness("exact simulation of the wait needs nested radicals")
+        for happening in report.happenings:
+            if compare(happening.time, last) >= 0 and not happening.processes:
+                state = happening.state
+                restarted = replace(task, init_true=state.true, init_values=dict(state.values))
+                return _add(happening.time, t0), restarted
+        if report.valid or len(report.happenings) < cap or cap >= MAX_HAPPENINGS:
+            break
+        cap += 1
     if not report.valid:
         raise NoWitness(f"simulation failed while waiting: {report.failure.describe()}")
-    last = shifted[-1].time if shifted else Fraction(0)
-    for happening in report.happenings:
-        if compare(happening.time, last) >= 0 and not happening.processes:
-            state = happening.state
-            restarted = replace(task, init_true=state.true, init_values=dict(state.values))
-            return _add(happening.time, t0), restarted
     raise NoWitness(f"gravity still acting {to_float(horizon):g} s after t={to_float(t0):g}")
 
 
@@ -139,7 +155,9 @@ def construct(task: ir.Task, base: BaseTask, variant: Variant) -> Plan:
     for k, plane, goals in _order(base):
         current = kin.angle[k, plane]
         if plane == "v" and variant.level != "nog":
-            q, task = _settle(task, [s for s in steps if s.time >= t0], t0, horizon)
+            pending = [s for s in steps if s.time >= t0]
+            guarded = variant.level == "mcua" and base.links >= GUARDED_LINKS
+            q, task = _settle(task, pending, t0, horizon, guarded)
             t = t0 = _after(q, t)
             current = task.init_values[f"(angle l{k} v)"]
         if all(g.holds(current) for g in goals):
