@@ -14,7 +14,7 @@ from typing import Any
 
 from pysmt.environment import Environment
 from pysmt.smtlib.script import smtlibscript_from_formula
-from pysmt.typing import BOOL, REAL
+from pysmt.typing import BOOL, INT, REAL
 
 Term = Any
 
@@ -22,7 +22,8 @@ Term = Any
 class PysmtBackend:
     name = "pysmt"
 
-    def __init__(self, solver_name: str = "z3") -> None:
+    def __init__(self, preprocess: bool = False, solver_name: str = "z3") -> None:
+        self.preprocess = preprocess  # pysmt hands the formula to the solver as it is
         self.env = Environment()
         self.mgr = self.env.formula_manager
         self.solver_name = solver_name
@@ -37,6 +38,9 @@ class PysmtBackend:
 
     def boolean(self, name: str) -> Term:
         return self.mgr.Symbol(name, BOOL)
+
+    def integer_as_real(self, name: str) -> Term:
+        return self.mgr.ToReal(self.mgr.Symbol(name, INT))
 
     def num(self, value: Fraction | int) -> Term:
         return self.mgr.Real(Fraction(value))

@@ -15,12 +15,14 @@ from typing import Any
 import z3
 
 Term = Any
+PREPROCESS = ("simplify", "propagate-values", "solve-eqs")
 
 
 class Z3Backend:
     name = "z3"
 
-    def __init__(self) -> None:
+    def __init__(self, preprocess: bool = False) -> None:
+        self.preprocess = preprocess
         self.ctx = z3.Context()
         self.solver = self._new_solver()
         self.assertions: list[Term] = []
@@ -29,6 +31,11 @@ class Z3Backend:
         self.false = z3.BoolVal(False, self.ctx)
 
     def _new_solver(self) -> z3.Solver:
+        """With ``preprocess``, a solver that first simplifies, propagates values and
+        eliminates the defined variables (``v = expr``, of which the encoding has many).
+        It re-runs the tactic at every check, so it is not incremental inside z3."""
+        if self.preprocess:
+            return z3.Then(*PREPROCESS, "smt", ctx=self.ctx).solver()
         return z3.Solver(ctx=self.ctx)
 
     # -- terms ----------------------------------------------------------------
@@ -37,6 +44,10 @@ class Z3Backend:
 
     def boolean(self, name: str) -> Term:
         return z3.Bool(name, self.ctx)
+
+    def integer_as_real(self, name: str) -> Term:
+        """A real term constrained to integer values (only the decoder's last resort)."""
+        return z3.ToReal(z3.Int(name, self.ctx))
 
     def num(self, value: Fraction | int) -> Term:
         value = Fraction(value)

@@ -16,11 +16,13 @@ from typing import Any
 
 from . import ir
 from .encode_happening import HappeningEncoder
+from .encode_terms import smt_name
 from .errors import InternalError
 from .plan import Plan, PlanStep
 from .validate import ValidationReport, validate
 
 DENOMINATORS = (1000, 10**6, 10**9, 10**12)
+GRID_TIMEOUT = 60.0
 
 
 def read_plan(enc: HappeningEncoder, n: int) -> tuple[Plan, bool]:
@@ -75,8 +77,7 @@ def _layouts(snap: list[tuple[Pattern, Any]]) -> list[list[Entry]]:
         pattern, value, _ = base[j]
         free: Entry = (empty, None, "near")
         layouts.append(base[:j] + [free, (pattern, value, "up")] + base[j + 1 :])
-        if j < last:
-            layouts.append(base[:j] + [(pattern, value, "down"), free] + base[j + 1 :])
+        layouts.append(base[:j] + [(pattern, value, "down"), free] + base[j + 1 :])
     return layouts
 
 
@@ -128,11 +129,31 @@ def rationalise(enc: HappeningEncoder, n: int, rounds: int = 3) -> tuple[Plan, i
     return None
 
 
+def on_grid(enc: HappeningEncoder, n: int, den: int = 1000) -> Plan | None:
+    """Last resort: ask for a plan at bound ``n`` whose acting and end times are multiples
+    of ``1/den`` (integers appear only in this check, under its own assumption)."""
+    b = enc.b
+    lit = b.boolean(smt_name("grid", n, den))
+    for i, hv in enumerate(enc.happenings[: n + 1]):
+        if i == 0:
+            continue
+        tick = b.mul([b.num(Fraction(1, den)), b.integer_as_real(smt_name("k", n, den, i))])
+        acting = b.or_([v for slot in hv.slots for _, v in slot] + ([b.true] if i == n else []))
+        enc.require(b.implies(b.and_([lit, acting]), b.cmp("=", hv.time, tick)))
+    if b.check([enc.end_literal(n), lit], GRID_TIMEOUT) != "sat":
+        return None
+    plan, exact = read_plan(enc, n)
+    return plan if exact else None
+
+
 def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, ValidationReport]:
     """The validated plan of the current model (raises InternalError if invalid)."""
     plan, exact = read_plan(enc, n)
     if not exact:
         rational = rationalise(enc, n)
+        if rational is None:
+            grid = on_grid(enc, n)
+            rational = None if grid is None else (grid, n)
         if rational is None:
             raise InternalError("no rational schedule near the solver's irrational model")
         plan, _ = rational

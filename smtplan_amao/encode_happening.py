@@ -54,6 +54,7 @@ class HappeningEncoder:
         self.constraints: list[Term] = []
         self.readers = self._readers()
         writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))
+        self.event_writes = set().union(*(effect_writes(e.effects) for e in self.task.events))
         # after an action: readers of what actions write, and every event whose right
         # limit depends on the motion (an action may start or stop processes)
         moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
@@ -137,7 +138,7 @@ class HappeningEncoder:
             signals += [
                 b.not_(b.iff(pre[k], prev[k])) for k in sorted(pre) if pre[k] is not prev[k]
             ]
-        motion = Motion(self.field, hv.acts, self.derivs, depth)
+        motion = Motion(self.field, hv.acts, self.derivs, depth)  # the outgoing interval's
         previous_used: Term | None = None
         for k in range(self.config.actions_per_happening):
             state, used = self._slot(i, k, state, hv)
@@ -148,7 +149,9 @@ class HappeningEncoder:
             previous_used = used
             last = k == self.config.actions_per_happening - 1
             if self.config.cascade_between_actions or last:
-                state = self._cascade(i, f"c{k + 1}", state, motion, self.after_action, hv)
+                outgoing = hv.acts if last else None
+                settled = self._settled(f"set.{i}.{k}", state, outgoing)
+                state = self._cascade(i, f"c{k + 1}", state, settled, self.after_action, hv)
         hv.state_out = state
         hv.busy = b.or_(signals)
         self._define_acts(hv.acts, state, motion)
@@ -171,6 +174,28 @@ class HappeningEncoder:
         motion = Motion(self.field, acts, self.derivs, self.config.max_taylor_degree)
         self._define_acts(acts, hv.state_in, motion, fresh)
         return acts
+
+    def _settled(self, prefix: str, state: SymState, outgoing: dict[str, Term] | None) -> Motion:
+        """The activities settled at ``state`` (right after an action), as the validator
+        settles them before the events of a cascade level. A process without numeric
+        conditions is active iff its precondition holds (after the last slot: the outgoing
+        activity itself when no event writes what it reads); the others get a variable
+        with the right-limit definition."""
+        acts: dict[str, Term] = {}
+        fresh = []
+        for proc in self.task.processes:
+            if outgoing is not None and not compares_in(proc.precondition):
+                if not cond_vars(proc.precondition) & self.event_writes:
+                    acts[act_symbol(proc)] = outgoing[act_symbol(proc)]
+                    continue
+            if compares_in(proc.precondition):
+                acts[act_symbol(proc)] = self.b.boolean(smt_name(prefix, proc.name))
+                fresh.append(proc)
+            else:
+                acts[act_symbol(proc)] = self.conds.holds(proc.precondition, state)
+        motion = Motion(self.field, acts, self.derivs, self.config.max_taylor_degree)
+        self._define_acts(acts, state, motion, fresh)
+        return motion
 
     def _define_acts(
         self,

@@ -32,6 +32,7 @@ class EncodingConfig:
     incremental: bool = True  # one solver for all bounds (else a fresh one per bound)
     cone_of_influence: bool = True  # drop fluents and operators that cannot reach the goal
     slot_symmetry: bool = True  # slot k+1 used only if slot k is used
+    solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
     max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
 
     def __post_init__(self) -> None:

@@ -60,7 +60,7 @@ def plan_task(
 ) -> Outcome:
     deadline = None if time_limit is None else time.time() + time_limit
     start = time.perf_counter()
-    enc = HappeningEncoder(task, config, make_backend(backend))
+    enc = HappeningEncoder(task, config, make_backend(backend, config.solver_preprocess))
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
     result = deepen(enc, bounds, deadline, emit_dir, on_bound, measure)
     out.records = result.records

@@ -123,8 +123,8 @@ def test_rejected_plan_is_an_internal_error(
 
 def test_out_of_memory() -> None:
     # subprocesses: the address-space cap must not hit the test process
-    args = [*ANGLE, "--bound-min", "150", "--bound-max", "150"]
-    for limit in ("60", "220"):  # below the start-up need; exhausted while encoding
+    args = [*ANGLE, "--bound-min", "600", "--bound-max", "600"]
+    for limit in ("60", "250"):  # below the start-up need; exhausted while encoding
         proc = subprocess.run(
             [sys.executable, "-m", "smtplan_amao.cli", "plan", *args, "--memory-limit", limit],
             capture_output=True,
