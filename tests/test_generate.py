@@ -25,8 +25,7 @@ SUITES = {
     for name, path in (("default", ROOT / "instances"), ("scaling", ROOT / "instances" / "scaling"))
     if (path / "manifest.csv").exists()
 }
-# the committed default suite: the paper's grid without 12 links (see instances/README.md)
-COMMITTED = Grid(links=(3, 4, 5, 6, 7, 8, 10))
+COMMITTED = Grid()  # the committed default suite: the paper's grid
 SCALING = Grid(
     links=(16, 20, 24, 32),
     nog=True,
