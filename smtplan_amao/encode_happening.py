@@ -204,10 +204,31 @@ class HappeningEncoder:
         motion: Motion,
         procs: list[ir.GroundProcess] | None = None,
     ) -> None:
-        """``act_p`` iff the precondition of ``p`` holds just after now, under ``motion``."""
+        """``act_p`` iff the precondition of ``p`` holds just after now, under ``motion``.
+
+        No self-support: a comparison of the precondition's top-level conjunction that is
+        false now must become true under the motion of the *other* processes (the
+        validator settles activities from the exact truth, so a process at its own strict
+        threshold, e.g. gravity at exactly 180, stays off unless something else moves)."""
         for proc in self.task.processes if procs is None else procs:
+            sym = act_symbol(proc)
             right = self.conds.holds(proc.precondition, state, motion)
-            self.require(self.b.iff(acts[act_symbol(proc)], right))
+            self.require(self.b.iff(acts[sym], right))
+            own = self._own_comparisons(proc)
+            if own:
+                others = Motion(self.field, {**acts, sym: self.b.false}, self.derivs, motion.depth)
+                for cmp in own:
+                    support = self.b.or_(
+                        [self.conds.holds(cmp, state), self.conds.holds(cmp, state, others)]
+                    )
+                    self.require(self.b.implies(acts[sym], support))
+
+    def _own_comparisons(self, proc: ir.GroundProcess) -> list[ir.Compare]:
+        """Top-level comparisons of the precondition over fluents the process itself moves."""
+        moved = {r.fluent for r in proc.rates}
+        cond = proc.precondition
+        items = cond.items if isinstance(cond, ir.And) else (cond,)
+        return [c for c in items if isinstance(c, ir.Compare) and c.expr.variables() & moved]
 
     def _slot(self, i: int, k: int, state: SymState, hv: HappeningVars) -> tuple[SymState, Term]:
         b = self.b

@@ -23,8 +23,9 @@ ROOT = Path(__file__).resolve().parent.parent
 FIX = Path(__file__).parent / "fixtures" / "planner"
 GRAVITY = {"nog": "nog", "mcu-0.5": "mcu", "mcua-0.5": "mcua"}
 ALL3 = [(f, g, t) for f in ("original", "modified") for g in GRAVITY for t in ("n03-t1", "n03-t2")]
-# z3 does not decide this nonlinear (MCUA) bound within minutes: only in the slow run
-HARD = [("modified", "mcua-0.5", "n03-t2")]
+# MCUA (nonlinear) takes z3 from seconds to minutes, and some decodings need the slow
+# grid fallback: only in the slow run
+HARD = [case for case in ALL3 if case[1] == "mcua-0.5"]
 FAST = [case for case in ALL3 if case not in HARD]
 MORE = HARD + [(f, g, "n04-t1") for f in ("original", "modified") for g in GRAVITY]
 
