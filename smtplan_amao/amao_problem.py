@@ -85,7 +85,8 @@ def domain_path(variant: Variant, formulation: str) -> Path:
 
 
 def problem_name(task: BaseTask, variant: Variant, formulation: str) -> str:
-    return f"amao-{task.name}-{variant.name}-{formulation}"
+    """``amao-n03-t1-mcu-0_1-modified``: VAL's parser rejects a name with a ``.``."""
+    return f"amao-{task.name}-{variant.name.replace('.', '_')}-{formulation}"
 
 
 def _chain_facts(links: int) -> list[str]:

@@ -1,5 +1,5 @@
 ;; AMAO task n04-t4, gravity mcu-0.1, modified formulation.
-(define (problem amao-n04-t4-mcu-0.1-modified)
+(define (problem amao-n04-t4-mcu-0_1-modified)
   (:domain amao-mcu-modified)
   (:objects l1 l2 l3 l4 - link)
   (:init

@@ -1,5 +1,5 @@
 ;; AMAO task n12-t5, gravity mcu-0.1, modified formulation.
-(define (problem amao-n12-t5-mcu-0.1-modified)
+(define (problem amao-n12-t5-mcu-0_1-modified)
   (:domain amao-mcu-modified)
   (:objects l1 l2 l3 l4 l5 l6 l7 l8 l9 l10 l11 l12 - link)
   (:init

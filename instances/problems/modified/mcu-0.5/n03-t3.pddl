@@ -1,5 +1,5 @@
 ;; AMAO task n03-t3, gravity mcu-0.5, modified formulation.
-(define (problem amao-n03-t3-mcu-0.5-modified)
+(define (problem amao-n03-t3-mcu-0_5-modified)
   (:domain amao-mcu-modified)
   (:objects l1 l2 l3 - link)
   (:init

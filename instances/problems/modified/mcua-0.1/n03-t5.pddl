@@ -1,5 +1,5 @@
 ;; AMAO task n03-t5, gravity mcua-0.1, modified formulation.
-(define (problem amao-n03-t5-mcua-0.1-modified)
+(define (problem amao-n03-t5-mcua-0_1-modified)
   (:domain amao-mcua-modified)
   (:objects l1 l2 l3 - link)
   (:init

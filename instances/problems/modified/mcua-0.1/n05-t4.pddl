@@ -1,5 +1,5 @@
 ;; AMAO task n05-t4, gravity mcua-0.1, modified formulation.
-(define (problem amao-n05-t4-mcua-0.1-modified)
+(define (problem amao-n05-t4-mcua-0_1-modified)
   (:domain amao-mcua-modified)
   (:objects l1 l2 l3 l4 l5 - link)
   (:init

@@ -1,5 +1,5 @@
 ;; AMAO task n03-t1, gravity mcua-0.5, modified formulation.
-(define (problem amao-n03-t1-mcua-0.5-modified)
+(define (problem amao-n03-t1-mcua-0_5-modified)
   (:domain amao-mcua-modified)
   (:objects l1 l2 l3 - link)
   (:init

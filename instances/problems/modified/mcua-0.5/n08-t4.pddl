@@ -1,5 +1,5 @@
 ;; AMAO task n08-t4, gravity mcua-0.5, modified formulation.
-(define (problem amao-n08-t4-mcua-0.5-modified)
+(define (problem amao-n08-t4-mcua-0_5-modified)
   (:domain amao-mcua-modified)
   (:objects l1 l2 l3 l4 l5 l6 l7 l8 - link)
   (:init

@@ -1,5 +1,5 @@
 ;; AMAO task n07-t5, gravity mcu-0.1, original formulation.
-(define (problem amao-n07-t5-mcu-0.1-original)
+(define (problem amao-n07-t5-mcu-0_1-original)
   (:domain amao-mcu-original)
   (:objects l1 l2 l3 l4 l5 l6 l7 - link)
   (:init

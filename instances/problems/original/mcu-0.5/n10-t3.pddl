@@ -1,5 +1,5 @@
 ;; AMAO task n10-t3, gravity mcu-0.5, original formulation.
-(define (problem amao-n10-t3-mcu-0.5-original)
+(define (problem amao-n10-t3-mcu-0_5-original)
   (:domain amao-mcu-original)
   (:objects l1 l2 l3 l4 l5 l6 l7 l8 l9 l10 - link)
   (:init

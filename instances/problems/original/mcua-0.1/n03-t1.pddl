@@ -1,5 +1,5 @@
 ;; AMAO task n03-t1, gravity mcua-0.1, original formulation.
-(define (problem amao-n03-t1-mcua-0.1-original)
+(define (problem amao-n03-t1-mcua-0_1-original)
   (:domain amao-mcua-original)
   (:objects l1 l2 l3 - link)
   (:init

@@ -1,5 +1,5 @@
 ;; AMAO task n04-t5, gravity mcua-0.1, original formulation.
-(define (problem amao-n04-t5-mcua-0.1-original)
+(define (problem amao-n04-t5-mcua-0_1-original)
   (:domain amao-mcua-original)
   (:objects l1 l2 l3 l4 - link)
   (:init

@@ -1,5 +1,5 @@
 ;; AMAO task n12-t1, gravity mcua-0.1, original formulation.
-(define (problem amao-n12-t1-mcua-0.1-original)
+(define (problem amao-n12-t1-mcua-0_1-original)
   (:domain amao-mcua-original)
   (:objects l1 l2 l3 l4 l5 l6 l7 l8 l9 l10 l11 l12 - link)
   (:init

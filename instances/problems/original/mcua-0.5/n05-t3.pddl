@@ -1,5 +1,5 @@
 ;; AMAO task n05-t3, gravity mcua-0.5, original formulation.
-(define (problem amao-n05-t3-mcua-0.5-original)
+(define (problem amao-n05-t3-mcua-0_5-original)
   (:domain amao-mcua-original)
   (:objects l1 l2 l3 l4 l5 - link)
   (:init

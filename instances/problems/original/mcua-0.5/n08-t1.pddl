@@ -1,5 +1,5 @@
 ;; AMAO task n08-t1, gravity mcua-0.5, original formulation.
-(define (problem amao-n08-t1-mcua-0.5-original)
+(define (problem amao-n08-t1-mcua-0_5-original)
   (:domain amao-mcua-original)
   (:objects l1 l2 l3 l4 l5 l6 l7 l8 - link)
   (:init
