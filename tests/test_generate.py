@@ -30,7 +30,7 @@ SCALING = Grid(
     links=(16, 20, 24, 32),
     nog=True,
     mcu=(Fraction(1, 2),),
-    mcua=(Fraction(1, 2),),
+    mcua=(),  # MCUA at 16+ links: exact witness simulation is too slow (instances/README.md)
     formulations=("modified",),
 )
 
