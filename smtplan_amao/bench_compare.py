@@ -16,6 +16,7 @@ from .bench_report import (
     planners,
     solved,
 )
+from .errors import UnsupportedFeature
 
 MAX_QUALITY_ROWS = 60
 
@@ -69,8 +70,12 @@ def plot_par10(records: list[Record], path: Path) -> Path | None:
     data = par10_by_size(records)
     if not data:
         return None
-    import matplotlib
-
+    try:
+        import matplotlib
+    except ImportError:
+        raise UnsupportedFeature(
+            "the PAR10 plot needs matplotlib", hint="pip install 'smtplan-amao[bench]'"
+        ) from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

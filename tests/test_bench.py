@@ -115,6 +115,7 @@ def test_rejected_plan_counts_as_unsolved(suite: Path) -> None:
 
 
 def test_study_end_to_end_with_report_and_plot(suite: Path, tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib", reason="the plot needs the 'bench' extra (matplotlib)")
     results, out = tmp_path / "runs.jsonl", tmp_path / "report"
     args = [
         "bench",
