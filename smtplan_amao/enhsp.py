@@ -64,7 +64,6 @@ _FIGURES = {
     "Metric (Search)": "metric",
 }
 _FIGURE_LINE = re.compile(r"^(?P<key>[A-Za-z][A-Za-z ()-]*?)\s*:\s*(?P<value>-?[\d.]+(?:E-?\d+)?)$")
-_WAIT = re.compile(r"^(?P<t>\S+)\s*:\s*-+\s*waiting\s*-+\s*\[\s*(?P<end>[^\]\s]+)\s*\]$", re.I)
 _PLAN_END = re.compile(r"^(?P<t>\S+)\s*:\s*@PlanEND\b", re.I)
 
 
@@ -248,17 +247,12 @@ def plan_section(text: str) -> list[str] | None:
 
 
 def read_enhsp_plan(lines: list[str]) -> Plan:
-    """Steps through :func:`parse_plan`; the end time from the waits' absolute ends."""
-    end = Fraction(0)
-    steps = []
-    for line in lines:
-        wait = _WAIT.match(line)
-        if wait:
-            end = max(end, Fraction(wait.group("end")))
-        elif not _PLAN_END.match(line):
-            steps.append(line)
-    plan = parse_plan("\n".join(steps) + "\n", "<enhsp>")
-    plan.end_time = max(end, max((s.time for s in plan.steps), default=Fraction(0)))
+    """Steps and waits through :func:`parse_plan`; ENHSP's ``@PlanEND`` claim is left out.
+
+    The real end is the latest wait end or step (the claim is kept among the figures).
+    """
+    plan = parse_plan("\n".join(x for x in lines if not _PLAN_END.match(x)) + "\n", "<enhsp>")
+    plan.end_time = plan.end()
     return plan
 
 

@@ -87,7 +87,9 @@ def parse_plan(text: str, source: str = "<plan>") -> Plan:
         if not _read_line(lines[number], number + 1, plan, waits, stop_at_junk):
             break
     if waits:
-        plan.end_time = max([*waits, plan.end_time if plan.end_time is not None else Fraction(0)])
+        # a wait's end bounds the plan's end from below; steps may follow the last wait
+        explicit = [] if plan.end_time is None else [plan.end_time]
+        plan.end_time = max([*waits, *explicit, *(s.time for s in plan.steps)])
     _check_end(plan)
     plan.steps.sort(key=lambda s: s.time)
     return plan

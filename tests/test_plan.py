@@ -156,3 +156,9 @@ def test_json_writer_and_reader_round_trip():
 def test_bad_json_plan():
     with pytest.raises(InputError, match="bad JSON plan"):
         parse_plan('{"happenings": [{"time": "x"}]}', "p.json")
+
+
+def test_enhsp_steps_after_the_last_wait_extend_the_end():
+    text = "0.0: (start l1)\n0.0: -----waiting---- [2.5]\n2.5: (stop l1)\n"
+    assert parse_plan(text).end() == F(5, 2)
+    assert parse_plan("0.0: -----waiting---- [1.0]\n3.0: (a)\n").end() == 3
