@@ -34,6 +34,7 @@ class EncodingConfig:
     slot_symmetry: bool = True  # slot k+1 used only if slot k is used
     solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
     max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
+    trim_plan: bool = True  # post-pass: drop the steps the validator shows unneeded
 
     def __post_init__(self) -> None:
         if self.actions_per_happening < 1:

@@ -20,6 +20,7 @@ from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
 from .errors import ExitCode
 from .plan import Plan
+from .plan_trim import trim_plan
 from .validate import ValidationReport
 
 STATUS_CODES = {
@@ -80,6 +81,10 @@ def plan_task(
         start = time.perf_counter()
         out.plan, out.report, out.optimal = minimise_makespan(task, enc, n, plan, report, deadline)
         out.timings["optimize"] = time.perf_counter() - start
+    if config.trim_plan:
+        start = time.perf_counter()
+        out.plan, out.report = trim_plan(task, out.plan, out.report, deadline)
+        out.timings["trim"] = time.perf_counter() - start
     return out
 
 

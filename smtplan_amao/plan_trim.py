@@ -1,0 +1,65 @@
+"""Dropping the actions a valid plan does not need: a post-pass checked by the validator.
+
+A model of the bounded encoding may carry actions that change nothing that matters, for
+example a start action at the end time, or a start and stop pair whose motion the goal
+does not need. Removing a step, or a step together with the next one on the same
+objects, is kept only when the validator still accepts the plan, so the pass can only
+shorten a plan, never break it. Times and the end time are unchanged.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+
+from . import ir
+from .plan import Plan, PlanStep
+from .validate import ValidationReport, validate
+
+MAX_STEPS = 60  # beyond this, the quadratic worst case costs more than it saves
+BUDGET_S = 10.0  # a tidier plan is not worth more than this (MCUA validations are slow)
+
+
+def _objects(step: PlanStep) -> set[str]:
+    return set(step.action.strip("()").split()[1:])
+
+
+def _candidates(steps: list[PlanStep]) -> Iterator[tuple[int, ...]]:
+    """Single steps from the last one back, then each step with its next partner: the
+    first later step on a common object (a stop for its start, say)."""
+    for i in reversed(range(len(steps))):
+        yield (i,)
+    for i in reversed(range(len(steps))):
+        shared = _objects(steps[i])
+        for j in range(i + 1, len(steps)):
+            if shared & _objects(steps[j]):
+                yield (i, j)
+                break
+
+
+def trim_plan(
+    task: ir.Task,
+    plan: Plan,
+    report: ValidationReport,
+    deadline: float | None = None,
+    budget_s: float = BUDGET_S,
+) -> tuple[Plan, ValidationReport]:
+    """The plan with every removable step removed (as far as the deadline and the
+    budget allow), and its validation report."""
+    if len(plan.steps) > MAX_STEPS:
+        return plan, report
+    stop = time.time() + budget_s
+    deadline = stop if deadline is None else min(deadline, stop)
+    changed = True
+    while changed:
+        changed = False
+        for drop in _candidates(plan.steps):
+            if time.time() >= deadline:
+                return plan, report
+            steps = [s for k, s in enumerate(plan.steps) if k not in drop]
+            shorter = Plan(steps=steps, end_time=plan.end(), source=plan.source)
+            verdict = validate(task, shorter)
+            if verdict.valid:
+                plan, report, changed = shorter, verdict, True
+                break
+    return plan, report

@@ -1,0 +1,55 @@
+"""The trimming post-pass: it drops unneeded steps, keeps needed ones, and every plan it
+returns is one the validator accepts."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import Plan, PlanStep, read_plan
+from smtplan_amao.plan_trim import trim_plan
+from smtplan_amao.validate import validate
+
+from .conftest import FIXTURES
+
+SHOW = FIXTURES / "show"
+
+
+def _task_and_plan():
+    task = load_task(SHOW / "amao3-domain.pddl", SHOW / "amao3-problem.pddl")
+    return task, read_plan(SHOW / "amao3-valid.plan")
+
+
+def test_needed_steps_are_kept() -> None:
+    task, plan = _task_and_plan()
+    report = validate(task, plan)
+    assert report.valid
+    trimmed, trimmed_report = trim_plan(task, plan, report)
+    assert [s.action for s in trimmed.steps] == [s.action for s in plan.steps]
+    assert trimmed_report.valid
+
+
+def test_a_useless_start_at_the_end_and_a_useless_pair_are_dropped() -> None:
+    task, plan = _task_and_plan()
+    end = plan.end()
+    extra = [
+        PlanStep(Fraction(2), "(start-decrease l3 l2 v)"),
+        PlanStep(Fraction(2), "(stop-decrease l3 l2 v)"),
+        PlanStep(end, "(start-decrease l3 l2 h)"),
+    ]
+    padded = Plan(steps=plan.steps + extra, end_time=end)
+    report = validate(task, padded)
+    assert report.valid, report.describe()
+    trimmed, trimmed_report = trim_plan(task, padded, report)
+    assert [s.action for s in trimmed.steps] == [s.action for s in plan.steps]
+    assert trimmed.end() == end
+    assert validate(task, trimmed).valid and trimmed_report.valid
+
+
+def test_an_exhausted_budget_returns_the_plan_unchanged() -> None:
+    task, plan = _task_and_plan()
+    padded = Plan(steps=plan.steps + [PlanStep(plan.end(), "(start-decrease l3 l2 h)")])
+    padded.end_time = plan.end()
+    report = validate(task, padded)
+    trimmed, _ = trim_plan(task, padded, report, budget_s=0.0)
+    assert trimmed is padded
