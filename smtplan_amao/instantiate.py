@@ -5,6 +5,7 @@ from __future__ import annotations
 from . import ir
 from . import syntax as S
 from .ground import Grounder, UndefinedValue, ground_name
+from .prune import prune
 from .read_common import Context
 
 
@@ -34,10 +35,16 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
                 events.append(ir.GroundEvent(name, pre, effects))
             else:
                 actions.append(ir.GroundAction(name, pre, effects))
-    goal = g.condition(problem.goal, {})
+    init_true = {f for f in g.facts if _head(f) in g.dynamic_preds}
+    ops, goal, _ = prune(
+        actions + processes + events, g.condition(problem.goal, {}), set(g.values), ctx
+    )
+    actions = [o for o in ops if isinstance(o, ir.GroundAction)]
+    processes = [o for o in ops if isinstance(o, ir.GroundProcess)]
+    events = [o for o in ops if isinstance(o, ir.GroundEvent)]
     _warn_uninitialised(processes, g, ctx)
     atoms, fluents = _mentioned(actions + processes + events, goal)
-    atoms |= {f for f in g.facts if _head(f) in g.dynamic_preds}
+    atoms |= init_true
     fluents |= {f for f in g.values if _head(f) in g.dynamic_funcs}
     return ir.Task(
         domain_name=domain.name,
@@ -45,7 +52,7 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
         requirements=tuple(sorted(set(domain.requirements) | set(problem.requirements))),
         atoms=tuple(sorted(atoms)),
         fluents=tuple(sorted(fluents)),
-        init_true=frozenset(f for f in g.facts if _head(f) in g.dynamic_preds),
+        init_true=frozenset(init_true),
         init_values={f: v for f, v in sorted(g.values.items()) if _head(f) in g.dynamic_funcs},
         actions=tuple(actions),
         processes=tuple(processes),
