@@ -16,6 +16,13 @@ import z3
 
 Term = Any
 PREPROCESS = ("simplify", "propagate-values", "solve-eqs")
+_COMPARE = {
+    "<": z3.Z3_mk_lt,
+    "<=": z3.Z3_mk_le,
+    "=": z3.Z3_mk_eq,
+    ">=": z3.Z3_mk_ge,
+    ">": z3.Z3_mk_gt,
+}
 
 
 class Z3Backend:
@@ -53,50 +60,70 @@ class Z3Backend:
         value = Fraction(value)
         return z3.RealVal(f"{value.numerator}/{value.denominator}", self.ctx)
 
+    # Terms are built through z3's C API: the Python operators re-check and coerce
+    # every argument, which was most of the encoding time on 12-link problems.
+    def _ast(self, term: Any) -> Any:
+        if isinstance(term, z3.ExprRef):
+            return term.as_ast()
+        if isinstance(term, bool):
+            return (self.true if term else self.false).as_ast()
+        return self.num(term).as_ast()
+
+    def _array(self, items: Sequence[Term]) -> tuple[int, Any]:
+        arr = (z3.Ast * len(items))()
+        for i, term in enumerate(items):
+            arr[i] = self._ast(term)
+        return len(items), arr
+
+    def _bool(self, ast: Any) -> Term:
+        return z3.BoolRef(ast, self.ctx)
+
     def add(self, items: Sequence[Term]) -> Term:
         if not items:
             return self.num(0)
-        return items[0] if len(items) == 1 else z3.Sum(list(items))
+        if len(items) == 1:
+            return items[0]
+        return z3.ArithRef(z3.Z3_mk_add(self.ctx.ref(), *self._array(items)), self.ctx)
 
     def mul(self, items: Sequence[Term]) -> Term:
         if not items:
             return self.num(1)
-        return items[0] if len(items) == 1 else z3.Product(list(items))
+        if len(items) == 1:
+            return items[0]
+        return z3.ArithRef(z3.Z3_mk_mul(self.ctx.ref(), *self._array(items)), self.ctx)
 
     def ite(self, cond: Term, then: Term, other: Term) -> Term:
-        return z3.If(cond, then, other, self.ctx)
+        ast = z3.Z3_mk_ite(self.ctx.ref(), self._ast(cond), self._ast(then), self._ast(other))
+        return z3.z3._to_expr_ref(ast, self.ctx)
 
     def and_(self, items: Sequence[Term]) -> Term:
         if not items:
             return self.true
-        return items[0] if len(items) == 1 else z3.And(list(items))
+        if len(items) == 1:
+            return items[0]
+        return self._bool(z3.Z3_mk_and(self.ctx.ref(), *self._array(items)))
 
     def or_(self, items: Sequence[Term]) -> Term:
         if not items:
             return self.false
-        return items[0] if len(items) == 1 else z3.Or(list(items))
+        if len(items) == 1:
+            return items[0]
+        return self._bool(z3.Z3_mk_or(self.ctx.ref(), *self._array(items)))
 
     def not_(self, item: Term) -> Term:
-        return z3.Not(item, self.ctx)
+        return self._bool(z3.Z3_mk_not(self.ctx.ref(), self._ast(item)))
 
     def implies(self, a: Term, b: Term) -> Term:
-        return z3.Implies(a, b, self.ctx)
+        return self._bool(z3.Z3_mk_implies(self.ctx.ref(), self._ast(a), self._ast(b)))
 
     def iff(self, a: Term, b: Term) -> Term:
-        return a == b
+        return self._bool(z3.Z3_mk_eq(self.ctx.ref(), self._ast(a), self._ast(b)))
 
     def cmp(self, op: str, a: Term, b: Term) -> Term:
-        if op == "<":
-            return a < b
-        if op == "<=":
-            return a <= b
-        if op == "=":
-            return a == b
-        if op == ">=":
-            return a >= b
-        if op == ">":
-            return a > b
-        return a != b
+        ref, x, y = self.ctx.ref(), self._ast(a), self._ast(b)
+        if op == "!=":
+            return self._bool(z3.Z3_mk_not(ref, z3.Z3_mk_eq(ref, x, y)))
+        return self._bool(_COMPARE[op](ref, x, y))
 
     # -- solving --------------------------------------------------------------
     def constrain(self, term: Term) -> None:

@@ -216,7 +216,7 @@ class HappeningEncoder:
             self.require(self.b.iff(acts[sym], right))
             own = self._own_comparisons(proc)
             if own:
-                others = Motion(self.field, {**acts, sym: self.b.false}, self.derivs, motion.depth)
+                others = motion.without(sym)
                 for cmp in own:
                     support = self.b.or_(
                         [self.conds.holds(cmp, state), self.conds.holds(cmp, state, others)]

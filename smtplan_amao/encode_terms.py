@@ -55,6 +55,12 @@ class Motion:
     derivatives: dict[Poly, list[Poly]]
     depth: int
     serial: int = field(default_factory=lambda: next(_SERIAL))  # a memo key, never reused
+    drop: str | None = None  # an act symbol read as false (the motion of the others)
+
+    def without(self, sym: str) -> Motion:
+        """The same motion with process ``sym`` switched off; it shares the memoised
+        terms of this motion instead of building its own (most of the encoding time)."""
+        return Motion(self.field, self.acts, self.derivatives, self.depth, self.serial, sym)
 
     def chain(self, poly: Poly) -> list[Poly]:
         """``[D(p), D^2(p), ...]`` up to the first zero (at most ``depth`` long)."""
@@ -72,6 +78,14 @@ class Motion:
 
 def poly_term(b: Backend, poly: Poly, lookup: Callable[[str], Term], acts: dict[str, Term]) -> Term:
     """Sum of monomials; monomials with activity symbols are grouped under one ite."""
+    parts = [term for _, term in poly_groups(b, poly, lookup, acts)]
+    return b.add(parts) if parts else b.num(0)
+
+
+def poly_groups(
+    b: Backend, poly: Poly, lookup: Callable[[str], Term], acts: dict[str, Term]
+) -> list[tuple[tuple[str, ...], Term]]:
+    """The monomials of ``poly`` grouped by their activity symbols: (guard, guarded sum)."""
     groups: dict[tuple[str, ...], list[Term]] = {}
     for mono, coeff in poly.terms.items():
         guard = tuple(v for v, _ in mono if v.startswith(ACT))
@@ -84,9 +98,12 @@ def poly_term(b: Backend, poly: Poly, lookup: Callable[[str], Term], acts: dict[
     for guard, items in groups.items():
         total = b.add(items)
         parts.append(
-            total if not guard else b.ite(b.and_([acts[g] for g in guard]), total, b.num(0))
+            (
+                guard,
+                total if not guard else b.ite(b.and_([acts[g] for g in guard]), total, b.num(0)),
+            )
         )
-    return b.add(parts) if parts else b.num(0)
+    return parts
 
 
 class Conditions:
@@ -105,7 +122,7 @@ class Conditions:
             names = tuple(sorted(_read_names(cond, motion.field if motion else {})))
             self.vars[id(cond)] = names
         terms = tuple(id(state.values.get(n)) for n in names)
-        return (kind, id(cond), motion.serial if motion else 0, terms)
+        return (kind, id(cond), (motion.serial, motion.drop) if motion else 0, terms)
 
     def lookup(self, state: SymState, tau: Term | None = None) -> Callable[[str], Term]:
         def get(name: str) -> Term:
@@ -120,10 +137,21 @@ class Conditions:
         return get
 
     def value(self, poly: Poly, state: SymState, motion: Motion | None = None) -> Term:
-        key = (poly, motion.serial if motion else 0)
+        drop = motion.drop if motion else None
+        key = (poly, motion.serial if motion else 0, drop)
+        if key not in state.memo:
+            groups = self._groups(poly, state, motion)
+            parts = [term for guard, term in groups if drop is None or drop not in guard]
+            state.memo[key] = self.b.add(parts) if parts else self.b.num(0)
+        return state.memo[key]
+
+    def _groups(
+        self, poly: Poly, state: SymState, motion: Motion | None
+    ) -> list[tuple[tuple[str, ...], Term]]:
+        key = ("groups", poly, motion.serial if motion else 0)
         if key not in state.memo:
             acts = motion.acts if motion else {}
-            state.memo[key] = poly_term(self.b, poly, self.lookup(state), acts)
+            state.memo[key] = poly_groups(self.b, poly, self.lookup(state), acts)
         return state.memo[key]
 
     def compare(self, c: ir.Compare, state: SymState, motion: Motion | None) -> Term:
