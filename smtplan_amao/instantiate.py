@@ -37,7 +37,10 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
                 actions.append(ir.GroundAction(name, pre, effects))
     init_true = {f for f in g.facts if _head(f) in g.dynamic_preds}
     ops, goal, _ = prune(
-        actions + processes + events, g.condition(problem.goal, {}), set(g.values), ctx
+        actions + processes + events,
+        g.condition(S.Connective("and", (problem.goal, *domain.goal_extras)), {}),
+        set(g.values),
+        ctx,
     )
     actions = [o for o in ops if isinstance(o, ir.GroundAction)]
     processes = [o for o in ops if isinstance(o, ir.GroundProcess)]

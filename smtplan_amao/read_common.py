@@ -159,3 +159,19 @@ def check_declared_types(domain: Domain, params: list[Param], ctx: Context) -> N
                     expected="a type declared in :types",
                     found=f"'{t}'",
                 )
+
+
+def keyword_fields(lst: SList, ctx: Context, allowed: tuple[str, ...]) -> dict:
+    """The ``:key value`` pairs after ``(:kind NAME``, keys checked against ``allowed``."""
+    fields = {}
+    items = lst.items[2:]
+    for i in range(0, len(items), 2):
+        key = expect_atom(items[i], ctx, "a keyword such as :parameters")
+        if key.text not in allowed:
+            raise ctx.error("unknown keyword", key, expected=" or ".join(allowed))
+        if i + 1 >= len(items):
+            raise ctx.error(
+                f"missing value after {key.raw}", key, expected="a list", found="end of list"
+            )
+        fields[key.text] = items[i + 1]
+    return fields

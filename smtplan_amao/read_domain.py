@@ -10,9 +10,11 @@ from .read_common import (
     expect_list,
     expect_name,
     head_of,
+    keyword_fields,
     read_typed_list,
     sections,
 )
+from .read_constraint import compile_constraints
 from .read_formula import Scope, read_condition, read_effects
 from .sexp import SList, read_single
 
@@ -34,7 +36,6 @@ UNSUPPORTED_SECTIONS = {
     ":durative-action": "durative actions",
     ":derived": "derived predicates (:derived)",
     ":constraints": "trajectory constraints (:constraints)",
-    ":constraint": "ENHSP state invariants (:constraint)",
 }
 
 
@@ -45,9 +46,14 @@ def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
     domain = S.Domain(name=name, filename=filename)
     ctx = Context((f"domain {name}",), ctx.warnings)
     saw_requirements = False
+    constraints: list[SList] = []
     for key, lst in sections(root, ctx, SECTIONS, "domain", "(:predicates ...)"):
         saw_requirements |= key == ":requirements"
-        _read_section(domain, key, lst, ctx)
+        if key == ":constraint":
+            constraints.append(lst)
+        else:
+            _read_section(domain, key, lst, ctx)
+    compile_constraints(domain, constraints, ctx, _read_operator)
     if not saw_requirements:
         ctx.warn("domain has no :requirements section; reading it as PDDL+", root.pos)
     return domain, ctx
@@ -138,7 +144,7 @@ def _read_operator(domain: S.Domain, kind: str, lst: SList, ctx: Context) -> S.O
         raise ctx.error(f"{kind} without a name", lst, expected=f"(:{kind} NAME ...)")
     name = expect_name(lst.items[1], ctx, f"an {kind} name").text
     octx = ctx.enter(f"{kind} {name}")
-    fields = _keyword_fields(lst, octx, (":parameters", ":precondition", ":effect"))
+    fields = keyword_fields(lst, octx, (":parameters", ":precondition", ":effect"))
     params = (
         read_typed_list(
             expect_list(fields[":parameters"], octx, "a parameter list").items,
@@ -156,18 +162,3 @@ def _read_operator(domain: S.Domain, kind: str, lst: SList, ctx: Context) -> S.O
     if ":effect" in fields:
         effects = read_effects(fields[":effect"], octx.enter("effect"), scope, kind)
     return S.Operator(kind, name, tuple(params), pre, effects, lst.pos)
-
-
-def _keyword_fields(lst: SList, ctx: Context, allowed: tuple[str, ...]) -> dict:
-    fields = {}
-    items = lst.items[2:]
-    for i in range(0, len(items), 2):
-        key = expect_atom(items[i], ctx, "a keyword such as :parameters")
-        if key.text not in allowed:
-            raise ctx.error("unknown keyword", key, expected=" or ".join(allowed))
-        if i + 1 >= len(items):
-            raise ctx.error(
-                f"missing value after {key.raw}", key, expected="a list", found="end of list"
-            )
-        fields[key.text] = items[i + 1]
-    return fields

@@ -172,6 +172,7 @@ class Domain:
     predicates: dict[str, Signature] = field(default_factory=dict)
     functions: dict[str, Signature] = field(default_factory=dict)
     operators: list[Operator] = field(default_factory=list)
+    goal_extras: list[Formula] = field(default_factory=list)  # conjoined to every goal
 
 
 @dataclass

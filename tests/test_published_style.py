@@ -7,6 +7,10 @@ crashed on (found by running the published sets; see each test's docstring).
 
 from __future__ import annotations
 
+import pytest
+
+from smtplan_amao import ir
+from smtplan_amao.errors import ExitCode, InputError
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import read_plan
 from smtplan_amao.validate import validate
@@ -36,3 +40,41 @@ def test_events_on_a_fluent_that_never_has_a_value_are_dropped():
     report = validate(task, read_plan(STYLE / "hinge.plan"))
     assert report.valid, report.describe()
     assert [h.events for h in report.happenings if h.events] == [["(wrap-high mid)"]]
+
+
+def test_enhsp_constraint_is_an_invariant_checked_between_happenings():
+    """ENHSP's sets (linear car, intercept, agile robot, HVAC, descent, Zermelo,
+    generator without durative actions) declare state invariants with
+    ``(:constraint NAME :parameters () :condition C)``; they used to be rejected."""
+    warnings: list = []
+    task = load("fence", warnings=warnings)
+    assert any("inside_fence" in w.message for w in warnings)
+    (event,) = task.events
+    assert event.name == "(inside_fence-violated)"
+    assert event.effects == (ir.BoolEffect("(invariant-violated)", True),)
+    assert ir.Not(ir.Atom("(invariant-violated)")) in task.goal.items
+    inside = validate(task, read_plan(STYLE / "fence-inside.plan"))
+    assert inside.valid, inside.describe()
+    through = validate(task, read_plan(STYLE / "fence-through.plan"))
+    assert not through.valid
+    assert [(h.time, h.events) for h in through.happenings if h.events] == [
+        (4, ["(inside_fence-violated)"])
+    ]
+
+
+def test_constraint_names_never_clash_with_the_domain(write):
+    text = (STYLE / "fence-domain.pddl").read_text()
+    text = text.replace("(:predicates (ahead)", "(:predicates (invariant-violated) (ahead)")
+    domain = write("d.pddl", text)
+    task = load_task(domain, STYLE / "fence-problem.pddl")
+    assert task.events[0].effects == (ir.BoolEffect("(invariant-violated-2)", True),)
+
+
+def test_constraint_without_condition_is_an_input_error(write):
+    text = (STYLE / "fence-domain.pddl").read_text()
+    text = text.replace(":condition (and (<= (x) (xmax)) (>= (x) 0))", "")
+    with pytest.raises(InputError) as info:
+        load_task(write("d.pddl", text), STYLE / "fence-problem.pddl")
+    assert "constraint without :condition" in str(info.value)
+    assert str(info.value).split(" ")[0].endswith("d.pddl:5:3:")
+    assert info.value.exit_code == ExitCode.INPUT_ERROR
