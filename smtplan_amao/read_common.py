@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from .errors import InputError, Position, UnsupportedFeature
 from .sexp import SAtom, SExpr, SList
-from .syntax import Domain, Param
+from .syntax import Domain, Param, Signature
 
 
 @dataclass(frozen=True)
@@ -175,3 +175,19 @@ def keyword_fields(lst: SList, ctx: Context, allowed: tuple[str, ...]) -> dict:
             )
         fields[key.text] = items[i + 1]
     return fields
+
+
+def function_signature(domain: Domain, name: str, ctx: Context, pos: Position) -> Signature | None:
+    """The declared function ``name``; or, with a warning, the one declared with '-'
+    and '_' swapped (ENHSP's HVAC set declares ``air-flow`` and uses ``air_flow``)."""
+    sig = domain.functions.get(name)
+    if sig is not None:
+        return sig
+    key = name.replace("-", "_")
+    variants = [n for n in domain.functions if n.replace("-", "_") == key]
+    if len(variants) != 1:
+        return None
+    message = f"function '{name}' is not declared; read as the declared '{variants[0]}'"
+    if all(w.message != message for w in ctx.warnings):
+        ctx.warn(message, pos)
+    return domain.functions[variants[0]]

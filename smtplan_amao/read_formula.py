@@ -11,6 +11,7 @@ from .read_common import (
     check_declared_types,
     expect_atom,
     expect_list,
+    function_signature,
     head_of,
     read_typed_list,
     types_compatible,
@@ -150,9 +151,9 @@ def read_num(node: SExpr, ctx: Context, scope: Scope, allow_time: bool = False) 
                 f"too few operands for '{head}'", node, expected="2 or more", found=str(len(args))
             )
         return S.BinOp(head, args, node.pos)
-    if head in scope.domain.functions:
-        sig = scope.domain.functions[head]
-        return S.FluentRef(head, read_args(node, sig, ctx, scope), node.pos)
+    sig = function_signature(scope.domain, head, ctx, node.pos) if head else None
+    if sig is not None:
+        return S.FluentRef(sig.name, read_args(node, sig, ctx, scope), node.pos)
     if head == "^":
         return _read_power(node, ctx, scope, allow_time)
     if head in MATH_FUNCTIONS:

@@ -9,6 +9,7 @@ from .read_common import (
     expect_atom,
     expect_list,
     expect_name,
+    function_signature,
     head_of,
     read_typed_list,
     sections,
@@ -117,11 +118,12 @@ def _read_init_value(problem: S.Problem, fact: SList, scope: Scope, ctx: Context
         ctx.warn(f"0-ary function '{target.raw}' written without parentheses", target.pos)
         target = SList((target,), target.pos)
     target = expect_list(target, ctx, "a function term '(f a)'")
-    name = head_of(target)
-    if name not in scope.domain.functions:
-        ctx.warn(f"value of undeclared function '{name}' ignored", target.pos)
+    sig = function_signature(scope.domain, head_of(target) or "", ctx, target.pos)
+    if sig is None:
+        ctx.warn(f"value of undeclared function '{head_of(target)}' ignored", target.pos)
         return
-    args = read_args(target, scope.domain.functions[name], ctx, scope)
+    name = sig.name
+    args = read_args(target, sig, ctx, scope)
     value_node = fact.items[2]
     value = parse_number(getattr(value_node, "text", ""))
     if value is None:

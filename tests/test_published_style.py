@@ -13,6 +13,7 @@ from smtplan_amao import ir
 from smtplan_amao.errors import ExitCode, InputError
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import read_plan
+from smtplan_amao.poly import Poly
 from smtplan_amao.validate import validate
 
 from .conftest import FIXTURES
@@ -78,3 +79,14 @@ def test_constraint_without_condition_is_an_input_error(write):
     assert "constraint without :condition" in str(info.value)
     assert str(info.value).split(" ")[0].endswith("d.pddl:5:3:")
     assert info.value.exit_code == ExitCode.INPUT_ERROR
+
+
+def test_function_used_with_dash_and_underscore_swapped_is_read_with_a_warning():
+    """ENHSP's HVAC domain declares (air-flow ?l) and uses (air_flow ?l) everywhere."""
+    warnings: list = []
+    task = load("vent", warnings=warnings)
+    text = [w.message for w in warnings]
+    assert text.count("function 'fan_speed' is not declared; read as the declared 'fan-speed'") == 1
+    assert task.init_values["(fan-speed r1)"] == 2
+    (warm,) = task.processes
+    assert warm.rates == (ir.RateTerm("(heat r1)", Poly.var("(fan-speed r1)")),)
