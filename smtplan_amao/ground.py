@@ -184,7 +184,10 @@ class Grounder:
         inner_rates: list = []
         effects = self.effects(item.effects, b, inner_rates)
         if inner_rates:
-            raise UnsupportedFeature("unsupported PDDL+ feature: continuous effect inside 'when'")
+            pos = next((e.pos for e in item.effects if isinstance(e, S.ContinuousEffect)), None)
+            raise UnsupportedFeature(
+                "unsupported PDDL+ feature: continuous effect inside 'when'", pos
+            )
         return effects if cond == ir.TRUE else [ir.ConditionalEffect(cond, tuple(effects))]
 
     def _fluent(self, ref: S.FluentRef, b: Binding) -> str:

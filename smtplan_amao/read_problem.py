@@ -31,7 +31,7 @@ def read_problem(text: str, filename: str, domain: S.Domain, ctx: Context) -> S.
         if key == ":constraints":
             raise pctx.unsupported("problem :constraints", lst)
         found[key] = lst
-    _read_domain_ref(problem, found, domain, pctx)
+    _read_domain_ref(problem, found, domain, pctx, root)
     if ":requirements" in found:
         problem.requirements = tuple(
             expect_atom(r, pctx, "a requirement").text for r in found[":requirements"].items[1:]
@@ -50,10 +50,13 @@ def read_problem(text: str, filename: str, domain: S.Domain, ctx: Context) -> S.
     return problem
 
 
-def _read_domain_ref(problem: S.Problem, sections: dict, domain: S.Domain, ctx: Context) -> None:
+def _read_domain_ref(
+    problem: S.Problem, sections: dict, domain: S.Domain, ctx: Context, root: SList
+) -> None:
     ref = sections.get(":domain")
     if ref is None or len(ref.items) != 2:
-        raise ctx.error("missing (:domain NAME)", ref, expected="(:domain NAME)")
+        where = root.pos if ref is None else ref
+        raise ctx.error("missing (:domain NAME)", where, expected="(:domain NAME)")
     problem.domain_name = expect_name(ref.items[1], ctx, "a domain name").text
     if problem.domain_name != domain.name:
         ctx.warn(

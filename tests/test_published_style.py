@@ -90,3 +90,23 @@ def test_function_used_with_dash_and_underscore_swapped_is_read_with_a_warning()
     assert task.init_values["(fan-speed r1)"] == 2
     (warm,) = task.processes
     assert warm.rates == (ir.RateTerm("(heat r1)", Poly.var("(fan-speed r1)")),)
+
+
+def test_problem_without_domain_reference_names_a_position(write):
+    """Found by mutating published problems: the message had no file:line:col."""
+    problem = write("p.pddl", "(define (problem fence-2)\n  (:init (= (x) 1)) (:goal (> (x) 2)))")
+    with pytest.raises(InputError) as info:
+        load_task(STYLE / "fence-domain.pddl", problem)
+    assert str(info.value).startswith(f"{problem}:1:1: error: missing (:domain NAME)")
+
+
+def test_continuous_effect_inside_when_names_a_position(write):
+    text = (STYLE / "fence-domain.pddl").read_text()
+    text = text.replace(
+        ":effect (increase (x) (* #t 1)))", ":effect (when (ahead) (increase (x) (* #t 1))))"
+    )
+    with pytest.raises(InputError) as info:
+        load_task(write("d.pddl", text), STYLE / "fence-problem.pddl")
+    assert info.value.exit_code == ExitCode.UNSUPPORTED
+    assert str(info.value).startswith(f"{info.value.position}: error: unsupported PDDL+ feature")
+    assert info.value.position is not None and info.value.position.line == 9
