@@ -22,14 +22,25 @@ from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
-import sympy
-from sympy.polys.numberfields import primitive_element, to_number_field
-
 from .errors import UnsupportedFeature
+
+
+class _LazySympy:
+    """sympy, imported on first use: most plans (every linear one) never need it, and
+    its import is a third of the planner's start-up time."""
+
+    def __getattr__(self, name: str) -> Any:
+        import sympy as module
+
+        globals()["sympy"] = module
+        return getattr(module, name)
+
+
+sympy: Any = _LazySympy()
 
 Num = Fraction | Any  # Fraction, or an exact irrational sympy expression
 Coeffs = Sequence[Num]
-_TAU = sympy.Symbol("tau")
+_TAU_NAME = "tau"
 
 
 def normalize(x: Any) -> Num:
@@ -173,13 +184,15 @@ def _algebraic_coeff_roots(c: list[Num]) -> list[Num]:
     ``N(tau) = Res_y(q(tau, y), m(y))``; the real roots of ``N`` are isolated
     exactly and kept when ``q`` vanishes there (decided by :func:`exact_sign`).
     """
-    y = sympy.Symbol("y")
+    y, tau = sympy.Symbol("y"), sympy.Symbol(_TAU_NAME)
     try:
         irrational = list(dict.fromkeys(x for x in c if not isinstance(x, Fraction)))
+        from sympy.polys.numberfields import primitive_element
+
         minpoly, weights = primitive_element(irrational, y)
         theta = sum(w * g for w, g in zip(weights, irrational, strict=True))
-        lifted = sum(_in_field(x, theta, y) * _TAU**k for k, x in enumerate(c))
-        norm = sympy.Poly(sympy.resultant(lifted, minpoly.as_expr(), y), _TAU)
+        lifted = sum(_in_field(x, theta, y) * tau**k for k, x in enumerate(c))
+        norm = sympy.Poly(sympy.resultant(lifted, minpoly.as_expr(), y), tau)
         candidates = [normalize(r) for r in norm.real_roots()]
     except (NotImplementedError, sympy.PolynomialError, ValueError) as exc:
         raise UnsupportedFeature(
@@ -194,6 +207,8 @@ def _in_field(x: Num, theta: Any, y: Any) -> Any:
     """``x`` as a rational polynomial in ``y`` standing for ``theta``."""
     if isinstance(x, Fraction):
         return sympy.Rational(x.numerator, x.denominator)
+    from sympy.polys.numberfields import to_number_field
+
     rep = to_number_field(x, theta).coeffs()
     return sympy.Poly(rep, y).as_expr()
 
@@ -203,8 +218,9 @@ def _rational_coeff_roots(c: list[Fraction]) -> list[Num]:
         rational = _rational_quadratic(c[0], c[1], c[2])
         if rational is not None:
             return rational
-    expr = sum(sympy.Rational(x.numerator, x.denominator) * _TAU**k for k, x in enumerate(c))
-    roots = sympy.Poly(expr, _TAU).real_roots()
+    tau = sympy.Symbol(_TAU_NAME)
+    expr = sum(sympy.Rational(x.numerator, x.denominator) * tau**k for k, x in enumerate(c))
+    roots = sympy.Poly(expr, tau).real_roots()
     return _sorted_distinct([normalize(r) for r in roots])
 
 
