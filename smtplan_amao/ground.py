@@ -36,7 +36,9 @@ def ground_name(name: str, args: tuple[str, ...]) -> str:
 class Grounder:
     def __init__(self, domain: S.Domain, problem: S.Problem) -> None:
         self.domain, self.problem = domain, problem
-        self.dynamic_preds, self.dynamic_funcs = _changed_names(domain.operators)
+        self.dynamic_preds, self.dynamic_funcs = _changed_names(
+            domain.operators, tuple(t.effect for t in problem.timed_facts)
+        )
         self.objects = {**domain.constants, **problem.objects}
         self.facts = {ground_name(f.name, f.args) for f in problem.init_facts}
         self.values = {
@@ -219,7 +221,9 @@ def _static_conjuncts(pre: S.Formula, dynamic: set[str]) -> list[S.PredRef]:
     return []
 
 
-def _changed_names(operators: list[S.Operator]) -> tuple[set[str], set[str]]:
+def _changed_names(
+    operators: list[S.Operator], timed: tuple[S.EffectItem, ...] = ()
+) -> tuple[set[str], set[str]]:
     preds: set[str] = set()
     funcs: set[str] = set()
 
@@ -234,4 +238,5 @@ def _changed_names(operators: list[S.Operator]) -> tuple[set[str], set[str]]:
 
     for op in operators:
         visit(op.effects)
+    visit(timed)
     return preds, funcs

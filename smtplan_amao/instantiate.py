@@ -7,6 +7,7 @@ from . import syntax as S
 from .ground import Grounder, UndefinedValue, ground_name
 from .prune import prune
 from .read_common import Context
+from .timed_literals import compile_timed_facts
 
 
 def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None) -> ir.Task:
@@ -35,6 +36,9 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
                 events.append(ir.GroundEvent(name, pre, effects))
             else:
                 actions.append(ir.GroundAction(name, pre, effects))
+    ticks, timed_events = compile_timed_facts(g, problem, ctx)
+    processes += ticks
+    events += timed_events
     init_true = {f for f in g.facts if _head(f) in g.dynamic_preds}
     ops, goal, _ = prune(
         actions + processes + events,

@@ -81,10 +81,29 @@ def _read_init(problem: S.Problem, lst: SList, scope: Scope, ctx: Context) -> No
     for item in lst.items[1:]:
         fact = expect_list(item, ctx, "an init fact '(p a b)' or '(= (f a) v)'")
         if head_of(fact) == "at" and len(fact.items) == 3 and _is_number(fact.items[1]):
-            if parse_number(fact.items[1].text) != 0:
-                raise ctx.unsupported("timed initial literals", fact)
-            fact = expect_list(fact.items[2], ctx, "an init fact")  # (at 0 f) is just f
+            time = parse_number(fact.items[1].text)
+            inner = expect_list(fact.items[2], ctx, "an init fact")
+            if time != 0:
+                _read_timed_fact(problem, time, inner, scope, ctx)
+                continue
+            fact = inner  # (at 0 f) is just f
         _read_init_fact(problem, fact, scope, ctx)
+
+
+def _read_timed_fact(problem: S.Problem, time, fact: SList, scope: Scope, ctx: Context) -> None:
+    """``(at t f)``: ``f`` as an effect at time ``t`` (an atom, its negation or a value)."""
+    if time < 0:
+        raise ctx.error("timed initial literal at a negative time", fact, expected="a time >= 0")
+    negative = head_of(fact) == "not" and len(fact.items) == 2
+    target = expect_list(fact.items[1], ctx, "an atom '(p a)'") if negative else fact
+    scratch = S.Problem(name="", domain_name="", filename=problem.filename)
+    _read_init_fact(scratch, target, scope, ctx)
+    for atom in scratch.init_facts:
+        effect = S.Literal_(atom, not negative)
+        problem.timed_facts.append(S.TimedFact(time, effect, fact.pos))
+    for value in scratch.init_values:
+        effect = S.Assignment("assign", value.fluent, S.Num(value.value), fact.pos)
+        problem.timed_facts.append(S.TimedFact(time, effect, fact.pos))
 
 
 def _read_init_fact(problem: S.Problem, fact: SList, scope: Scope, ctx: Context) -> None:

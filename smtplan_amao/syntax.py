@@ -181,6 +181,15 @@ class InitValue:
     value: Fraction
 
 
+@dataclass(frozen=True)
+class TimedFact:
+    """A timed initial literal or value ``(at TIME fact)``, as the effect it has."""
+
+    time: Fraction
+    effect: Literal_ | Assignment
+    pos: Position
+
+
 @dataclass
 class Problem:
     name: str
@@ -189,6 +198,7 @@ class Problem:
     objects: dict[str, tuple[str, ...]] = field(default_factory=dict)
     init_facts: list[PredRef] = field(default_factory=list)
     init_values: list[InitValue] = field(default_factory=list)
+    timed_facts: list[TimedFact] = field(default_factory=list)
     goal: Formula = field(default_factory=lambda: Constant(True))
     metric: tuple[str, NumExpr | None, str] | None = None  # direction, expr, text
     requirements: tuple[str, ...] = ()

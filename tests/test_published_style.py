@@ -7,6 +7,8 @@ crashed on (found by running the published sets; see each test's docstring).
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import pytest
 
 from smtplan_amao import ir
@@ -110,3 +112,30 @@ def test_continuous_effect_inside_when_names_a_position(write):
     assert info.value.exit_code == ExitCode.UNSUPPORTED
     assert str(info.value).startswith(f"{info.value.position}: error: unsupported PDDL+ feature")
     assert info.value.position is not None and info.value.position.line == 9
+
+
+def test_timed_initial_literals_happen_at_their_time():
+    """Timed initial literals ((at 1280 (end-of-day)) in a published medication
+    problem, (at 50 (sunexposure)) in solar rover ones) used to be rejected."""
+    warnings: list = []
+    task = load("sunrise", warnings=warnings)
+    assert sum("timed initial literal" in w.message for w in warnings) == 2
+    assert task.init_values["(til-clock)"] == 0
+    late = validate(task, read_plan(STYLE / "sunrise.plan"))
+    assert late.valid, late.describe()
+    assert late.final_state.values["(charge)"] == Fraction(9, 2)
+    assert late.final_state.values["(bill)"] == 10
+    assert [(h.time, h.events) for h in late.happenings if h.events] == [
+        (5, ["(til-at)"]),
+        (Fraction(19, 2), ["(til-at-2)"]),
+    ]
+    early = validate(task, read_plan(STYLE / "sunrise-early.plan"))
+    assert not early.valid
+
+
+def test_timed_initial_literal_at_a_negative_time_is_an_input_error(write):
+    text = (STYLE / "sunrise-problem.pddl").read_text().replace("(at 5 (sunny))", "(at -1 (sunny))")
+    with pytest.raises(InputError) as info:
+        load_task(STYLE / "sunrise-domain.pddl", write("p.pddl", text))
+    assert "timed initial literal at a negative time" in str(info.value)
+    assert info.value.position is not None
