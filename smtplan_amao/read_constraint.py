@@ -15,12 +15,24 @@ rise, since flow-triggered events come before the actions of their instant.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from . import syntax as S
 from .read_common import Context, expect_list, expect_name, keyword_fields
 from .sexp import SAtom, SExpr, SList
 
 ReadOperator = Callable[[S.Domain, str, SList, Context], S.Operator]
+
+
+@dataclass(frozen=True)
+class Invariant:
+    """A condition that must hold in every state: ``condition`` over ``params``."""
+
+    label: str  # how the warning names it
+    base: str  # the name its event is made from
+    params: SList
+    condition: SExpr
+    where: SList
 
 
 def fresh_name(base: str, taken: set[str]) -> str:
@@ -31,27 +43,13 @@ def fresh_name(base: str, taken: set[str]) -> str:
     return name
 
 
-def compile_constraints(
-    domain: S.Domain, pending: list[SList], ctx: Context, read_operator: ReadOperator
-) -> None:
-    """Add one event per constraint and the goal conjunct that forbids violations."""
-    if not pending:
-        return
-    flag = fresh_name("invariant-violated", set(domain.predicates))
-    pos = pending[0].pos
-    domain.predicates[flag] = S.Signature(flag, (), pos)
-    for lst in pending:
-        event = _violation_event(domain, lst, flag, ctx)
-        domain.operators.append(read_operator(domain, "event", event, ctx))
-        ctx.warn(
-            f"ENHSP state invariant '{lst.items[1].raw}' (:constraint) read as event "
-            f"'{event.items[1].raw}': a plan that breaks it cannot reach the goal",
-            lst.pos,
-        )
-    domain.goal_extras.append(S.Connective("not", (S.PredRef(flag, (), pos),)))
+def build(where: SList, *items: SExpr | str) -> SList:
+    """A list node at ``where``'s position; strings become atoms."""
+    return SList(tuple(_atom(i, where) if isinstance(i, str) else i for i in items), where.pos)
 
 
-def _violation_event(domain: S.Domain, lst: SList, flag: str, ctx: Context) -> SList:
+def read_constraint(lst: SList, ctx: Context) -> Invariant:
+    """``(:constraint NAME :parameters (...) :condition C)``."""
     if len(lst.items) < 2:
         raise ctx.error("constraint without a name", lst, expected="(:constraint NAME ...)")
     name = expect_name(lst.items[1], ctx, "a constraint name")
@@ -59,19 +57,38 @@ def _violation_event(domain: S.Domain, lst: SList, flag: str, ctx: Context) -> S
     fields = keyword_fields(lst, cctx, (":parameters", ":condition"))
     if ":condition" not in fields:
         raise cctx.error("constraint without :condition", lst, expected=":condition C")
-    params = fields.get(":parameters", SList((), lst.pos))
-    expect_list(params, cctx, "a parameter list")
-    taken = {op.name for op in domain.operators}
-    event_name = fresh_name(f"{name.text}-violated", taken)
+    params = expect_list(fields.get(":parameters", SList((), lst.pos)), cctx, "a parameter list")
+    label = f"ENHSP state invariant '{name.raw}' (:constraint)"
+    return Invariant(label, name.text, params, fields[":condition"], lst)
 
-    def node(*items: SExpr | str) -> SList:
-        return SList(tuple(_atom(i, lst) if isinstance(i, str) else i for i in items), lst.pos)
 
-    never = node("not", node(flag))
-    precondition = node("and", node("not", fields[":condition"]), never)
-    return node(
-        ":event", event_name, ":parameters", params, ":precondition", precondition,
-        ":effect", node(flag),
+def compile_invariants(
+    domain: S.Domain, invariants: list[Invariant], ctx: Context, read_operator: ReadOperator
+) -> None:
+    """Add one event per invariant and the goal conjunct that forbids violations."""
+    if not invariants:
+        return
+    flag = fresh_name("invariant-violated", set(domain.predicates))
+    pos = invariants[0].where.pos
+    domain.predicates[flag] = S.Signature(flag, (), pos)
+    for inv in invariants:
+        event = _violation_event(domain, inv, flag)
+        domain.operators.append(read_operator(domain, "event", event, ctx))
+        ctx.warn(
+            f"{inv.label} read as event '{event.items[1].raw}': a plan that breaks it "
+            "cannot reach the goal",
+            inv.where.pos,
+        )
+    domain.goal_extras.append(S.Connective("not", (S.PredRef(flag, (), pos),)))
+
+
+def _violation_event(domain: S.Domain, inv: Invariant, flag: str) -> SList:
+    event_name = fresh_name(f"{inv.base}-violated", {op.name for op in domain.operators})
+    w = inv.where
+    precondition = build(w, "and", build(w, "not", inv.condition), build(w, "not", build(w, flag)))
+    return build(
+        w, ":event", event_name, ":parameters", inv.params, ":precondition", precondition,
+        ":effect", build(w, flag),
     )  # fmt: skip
 
 

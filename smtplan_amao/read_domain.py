@@ -14,7 +14,7 @@ from .read_common import (
     read_typed_list,
     sections,
 )
-from .read_constraint import compile_constraints
+from .read_constraint import compile_invariants, read_constraint
 from .read_formula import Scope, read_condition, read_effects
 from .sexp import SList, read_single
 
@@ -46,14 +46,14 @@ def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
     domain = S.Domain(name=name, filename=filename)
     ctx = Context((f"domain {name}",), ctx.warnings)
     saw_requirements = False
-    constraints: list[SList] = []
+    constraints: list = []
     for key, lst in sections(root, ctx, SECTIONS, "domain", "(:predicates ...)"):
         saw_requirements |= key == ":requirements"
         if key == ":constraint":
-            constraints.append(lst)
+            constraints.append(read_constraint(lst, ctx))
         else:
             _read_section(domain, key, lst, ctx)
-    compile_constraints(domain, constraints, ctx, _read_operator)
+    compile_invariants(domain, constraints, ctx, _read_operator)
     if not saw_requirements:
         ctx.warn("domain has no :requirements section; reading it as PDDL+", root.pos)
     return domain, ctx
@@ -62,9 +62,13 @@ def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
 def read_root(text: str, filename: str, what: str, ctx: Context) -> SList:
     """The file's one top-level list; a trailing ')' too many is only a warning."""
     stray: list = []
-    root = read_single(text, filename, what, stray)
+    joined: list = []
+    root = read_single(text, filename, what, stray, joined)
     for pos in stray:
         ctx.warn(f"')' too many after the end of the {what} ignored", pos)
+    if joined:
+        places = f" ({len(joined)} places, the first here)" if len(joined) > 1 else ""
+        ctx.warn(f"'? name' read as the variable '?name', as VAL reads it{places}", joined[0])
     return root
 
 

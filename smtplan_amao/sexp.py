@@ -59,11 +59,18 @@ def _scan(text: str, filename: str):
             col += i - start
 
 
-def parse_sexprs(text: str, filename: str, stray: list[Position] | None = None) -> list[SExpr]:
+def parse_sexprs(
+    text: str,
+    filename: str,
+    stray: list[Position] | None = None,
+    joined: list[Position] | None = None,
+) -> list[SExpr]:
     """All top-level s-expressions of ``text``; raises InputError when unbalanced.
 
     With ``stray`` given, a ``)`` too many after a complete top-level list (seen in
-    published problem files) is recorded there instead of being an error.
+    published problem files) is recorded there instead of being an error. With
+    ``joined`` given, a lone ``?`` followed by a name is read as one variable, as VAL's
+    lexer does (``? duration`` in SMTPlan's Toricelli generator), and recorded there.
     """
     stack: list[tuple[Position, list[SExpr]]] = []
     top: list[SExpr] = []
@@ -81,8 +88,13 @@ def parse_sexprs(text: str, filename: str, stray: list[Position] | None = None) 
                     "unbalanced parentheses", pos, expected="'(' or end of file", found="')'"
                 )
         else:
+            items = stack[-1][1] if stack else top
             atom = SAtom(lexeme.lower(), lexeme, pos)
-            (stack[-1][1] if stack else top).append(atom)
+            if joined is not None and _joins(items, lexeme):
+                prev = items.pop()
+                atom = SAtom("?" + atom.text, "?" + lexeme, prev.pos)
+                joined.append(prev.pos)
+            items.append(atom)
     if stack:
         open_pos = stack[-1][0]
         end = _end_position(text, filename)
@@ -95,14 +107,26 @@ def parse_sexprs(text: str, filename: str, stray: list[Position] | None = None) 
     return top
 
 
+def _joins(items: list[SExpr], lexeme: str) -> bool:
+    prev = items[-1] if items else None
+    name = lexeme[0].isalpha() or lexeme[0] == "_"
+    return isinstance(prev, SAtom) and prev.text == "?" and name
+
+
 def _end_position(text: str, filename: str) -> Position:
     lines = text.split("\n")
     return Position(filename, len(lines), len(lines[-1]) + 1)
 
 
-def read_single(text: str, filename: str, what: str, stray: list[Position] | None = None) -> SList:
+def read_single(
+    text: str,
+    filename: str,
+    what: str,
+    stray: list[Position] | None = None,
+    joined: list[Position] | None = None,
+) -> SList:
     """The one top-level list a PDDL file must hold (``what`` names it for messages)."""
-    exprs = parse_sexprs(text, filename, stray)
+    exprs = parse_sexprs(text, filename, stray, joined)
     if not exprs:
         raise InputError(
             f"empty {what} file",

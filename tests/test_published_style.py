@@ -139,3 +139,21 @@ def test_timed_initial_literal_at_a_negative_time_is_an_input_error(write):
         load_task(STYLE / "sunrise-domain.pddl", write("p.pddl", text))
     assert "timed initial literal at a negative time" in str(info.value)
     assert info.value.position is not None
+
+
+def test_question_mark_and_name_apart_are_one_variable():
+    """SMTPlan's Toricelli generator writes '(? g - gen)' and '? duration'."""
+    warnings: list = []
+    task = load("spaced", warnings=warnings)
+    (note,) = [w for w in warnings if "'? name'" in w.message]
+    assert "(5 places, the first here)" in note.message
+    assert (note.position.line, note.position.col) == (6, 25)
+    assert task.action("(pour pail)") is not None
+    (flow,) = task.processes
+    assert flow.rates == (ir.RateTerm("(water pail)", Poly.const(2)),)
+
+
+def test_a_lone_question_mark_before_a_list_stays_an_error(write):
+    text = (STYLE / "spaced-domain.pddl").read_text().replace("(pouring ? b))", "(pouring ? (b)))")
+    with pytest.raises(InputError):
+        load_task(write("d.pddl", text), STYLE / "spaced-problem.pddl")
