@@ -101,6 +101,8 @@ def read_condition(node: SExpr, ctx: Context, scope: Scope) -> S.Formula:
     if head in scope.domain.predicates:
         sig = scope.domain.predicates[head]
         return S.PredRef(head, read_args(lst, sig, ctx, scope), lst.pos)
+    if head == "preference":
+        raise ctx.unsupported("preferences (PDDL3)", lst)
     if head in ("at", "over"):
         raise ctx.unsupported("timed conditions (durative actions)", lst)
     raise ctx.error(

@@ -12,7 +12,7 @@ from fractions import Fraction
 import pytest
 
 from smtplan_amao import ir
-from smtplan_amao.errors import ExitCode, InputError
+from smtplan_amao.errors import ExitCode, InputError, UnsupportedFeature
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import read_plan
 from smtplan_amao.poly import Poly
@@ -157,3 +157,14 @@ def test_a_lone_question_mark_before_a_list_stays_an_error(write):
     text = (STYLE / "spaced-domain.pddl").read_text().replace("(pouring ? b))", "(pouring ? (b)))")
     with pytest.raises(InputError):
         load_task(write("d.pddl", text), STYLE / "spaced-problem.pddl")
+
+
+def test_pddl3_preference_in_a_goal_is_named_unsupported(write):
+    text = (STYLE / "fence-problem.pddl").read_text()
+    text = text.replace(
+        "(:goal (>= (x) 4))", "(:goal (and (>= (x) 4) (preference near (<= (x) 4.5))))"
+    )
+    with pytest.raises(UnsupportedFeature) as info:
+        load_task(STYLE / "fence-domain.pddl", write("p.pddl", text))
+    assert "preferences (PDDL3)" in str(info.value)
+    assert info.value.exit_code == ExitCode.UNSUPPORTED
