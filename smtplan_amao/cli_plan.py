@@ -23,6 +23,7 @@ from .encoding_config import get_preset, presets
 from .errors import InputError
 from .pipeline import load_task, timed
 from .plan import format_time, plan_to_json, write_val
+from .plan_durative import fold
 from .planner import Outcome, plan_task
 
 
@@ -171,7 +172,7 @@ def _report(out: Outcome, opts: dict[str, Any]) -> None:
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
     text = None
     if out.plan is not None:
-        text = write_val(out.plan)
+        text = write_val(fold(out.plan))  # durative actions as (A args) [d]
         if opts["plan_file"]:
             Path(opts["plan_file"]).write_text(text)
     if opts["fmt"] == "json":

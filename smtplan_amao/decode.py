@@ -17,7 +17,7 @@ from typing import Any
 from . import ir
 from .encode_happening import HappeningEncoder
 from .encode_terms import smt_name
-from .errors import InternalError
+from .errors import InternalError, UnsupportedFeature
 from .plan import Plan, PlanStep
 from .validate import ValidationReport, validate
 
@@ -158,6 +158,14 @@ def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, Validati
             raise InternalError("no rational schedule near the solver's irrational model")
         plan, _ = rational
     report = validate(task, plan)
+    if report.failure is not None and report.failure.kind == "undefined":
+        # the encoding gives a fluent without an initial value an arbitrary one; a model
+        # that reads it before an effect assigns it is no plan (strict PDDL semantics)
+        raise UnsupportedFeature(
+            "planning with a numeric fluent that is read before it has a value",
+            found=report.failure.message,
+            hint="give it a value in :init",
+        )
     if not report.valid:
         raise InternalError(
             "the planner produced a plan the validator rejects:\n" + report.describe()

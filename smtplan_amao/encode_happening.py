@@ -96,6 +96,8 @@ class HappeningEncoder:
         for f in t.fluents:
             if f in t.init_values:
                 values[f] = b.num(t.init_values[f])
+            else:  # undefined until assigned: any value; the validator rejects a plan
+                values[f] = b.real(smt_name("undefined", f))  # that reads it before
         return SymState(values)
 
     # -- happenings ---------------------------------------------------------------

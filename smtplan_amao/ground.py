@@ -44,6 +44,10 @@ class Grounder:
         self.values = {
             ground_name(v.fluent.name, v.fluent.args): v.value for v in problem.init_values
         }
+        for head in sorted(domain.zero_init):  # the clocks of compiled durative actions
+            sig = domain.functions[head]
+            for objs in product(*(self.objects_of(p.types) for p in sig.params)):
+                self.values.setdefault(ground_name(head, objs), Fraction(0))
 
     # -- objects and bindings -------------------------------------------------
     def objects_of(self, types: tuple[str, ...]) -> list[str]:

@@ -74,6 +74,8 @@ def compile_invariants(
     for inv in invariants:
         event = _violation_event(domain, inv, flag)
         domain.operators.append(read_operator(domain, "event", event, ctx))
+        if not inv.label:  # compiled from plain PDDL (over all): nothing to warn about
+            continue
         ctx.warn(
             f"{inv.label} read as event '{event.items[1].raw}': a plan that breaks it "
             "cannot reach the goal",

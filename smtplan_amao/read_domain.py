@@ -15,6 +15,7 @@ from .read_common import (
     sections,
 )
 from .read_constraint import compile_invariants, read_constraint
+from .read_durative import changing_functions, compile_durative
 from .read_formula import Scope, read_condition, read_effects
 from .sexp import SList, read_single
 
@@ -33,7 +34,6 @@ SECTIONS = (
     ":constraint",
 )
 UNSUPPORTED_SECTIONS = {
-    ":durative-action": "durative actions",
     ":derived": "derived predicates (:derived)",
     ":constraints": "trajectory constraints (:constraints)",
 }
@@ -47,16 +47,32 @@ def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
     ctx = Context((f"domain {name}",), ctx.warnings)
     saw_requirements = False
     constraints: list = []
+    timed: list[SList] = []
     for key, lst in sections(root, ctx, SECTIONS, "domain", "(:predicates ...)"):
         saw_requirements |= key == ":requirements"
         if key == ":constraint":
             constraints.append(read_constraint(lst, ctx))
+        elif key == ":durative-action":
+            timed.append(lst)
         else:
             _read_section(domain, key, lst, ctx)
+    constraints += _compile_durative(domain, timed, ctx)
     compile_invariants(domain, constraints, ctx, _read_operator)
     if not saw_requirements:
         ctx.warn("domain has no :requirements section; reading it as PDDL+", root.pos)
     return domain, ctx
+
+
+def _compile_durative(domain: S.Domain, timed: list[SList], ctx: Context) -> list:
+    """Durative actions as start action, process and end action (read_durative)."""
+    changing = changing_functions(domain, timed)
+    invariants = []
+    for lst in timed:
+        operators, more = compile_durative(domain, lst, ctx, changing)
+        for op in operators:
+            domain.operators.append(_read_operator(domain, op.items[0].text[1:], op, ctx))
+        invariants += more
+    return invariants
 
 
 def read_root(text: str, filename: str, what: str, ctx: Context) -> SList:

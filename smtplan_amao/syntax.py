@@ -173,6 +173,7 @@ class Domain:
     functions: dict[str, Signature] = field(default_factory=dict)
     operators: list[Operator] = field(default_factory=list)
     goal_extras: list[Formula] = field(default_factory=list)  # conjoined to every goal
+    zero_init: set[str] = field(default_factory=set)  # functions that start at 0 (clocks)
 
 
 @dataclass

@@ -66,6 +66,7 @@ from .evaluate import (
 )
 from .flows import advance, trajectories
 from .plan import Plan, PlanStep
+from .plan_durative import durative_names, unfold
 from .roots import Num, compare, normalize
 from .simstep import Dynamics, enabled_events, settle
 from .trace import Failure, Happening, ValidationReport
@@ -191,6 +192,7 @@ def simulate(
     max_happenings: int = MAX_HAPPENINGS,
 ) -> ValidationReport:
     """Run ``plan`` on ``task``; with ``until``, stop at that time (a plan prefix)."""
+    plan = unfold(plan, durative_names(task))  # (A args) [d] as A@start, A@end
     run = _Run(task, max_cascade, max_happenings)
     end = plan.end() if until is None else until
     try:

@@ -34,9 +34,9 @@ def test_syntax_error_exit_code_and_message(tmp_path, capsys):
 
 def test_unsupported_feature_exit_code(tmp_path, capsys):
     bad = tmp_path / "d.pddl"
-    bad.write_text("(define (domain d) (:durative-action a :parameters ()))")
+    bad.write_text("(define (domain d) (:predicates (p)) (:derived (p) (p)))")
     assert main(["parse", str(bad), TANK_P]) == ExitCode.UNSUPPORTED
-    assert "unsupported PDDL+ feature: durative actions" in capsys.readouterr().err
+    assert "unsupported PDDL+ feature: derived predicates" in capsys.readouterr().err
 
 
 def test_usage_error_exit_code(capsys):

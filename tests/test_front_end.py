@@ -133,10 +133,11 @@ BAD_DOMAINS = [
         "expected (* #t e), (* e #t) or #t",
     ),
     (
-        "(:durative-action m :parameters () :duration (= ?duration 1))",
-        "unsupported PDDL+ feature: durative actions, section :durative-action",
-        "7:3",
-        "",
+        "(:durative-action m :parameters (?l - link) :duration (= ?duration 1) "
+        ":condition (p ?l))",
+        "expected a timed condition",
+        "7:84",
+        "expected (at start c), (at end c) or (over all c)",
     ),
     (
         ") (:action a :parameters (?l - link) :effect (p ?l)))",

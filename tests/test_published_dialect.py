@@ -13,7 +13,7 @@ from fractions import Fraction
 import pytest
 
 from smtplan_amao import ir
-from smtplan_amao.errors import ExitCode, InputError, UnsupportedFeature
+from smtplan_amao.errors import InputError, UnsupportedFeature
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.poly import Poly
 
@@ -56,11 +56,12 @@ def test_amao_style_arm_grounds_with_published_quirks():
     assert task.init_values["(pos j1 up)"] == Fraction(1201, 4)
 
 
-def test_durative_actions_are_named_as_unsupported():
-    """generator, solar rover, planetary lander and moped use durative actions."""
-    with pytest.raises(UnsupportedFeature) as info:
-        load("durative", "durative")
-    assert info.value.exit_code == ExitCode.UNSUPPORTED
+def test_durative_actions_are_compiled():
+    """generator, solar rover, planetary lander and moped use durative actions: each
+    becomes a start action, a process and an end action (tests/test_durative.py)."""
+    task = load("durative", "durative")
+    assert {a.name for a in task.actions} == {"(run@start)", "(run@end)"}
+    assert [p.name for p in task.processes] == ["(run@run)"]
 
 
 # -- constructs met in published files that fail today ------------------------------

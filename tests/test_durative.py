@@ -1,0 +1,96 @@
+"""Durative actions: compiled into start action, process and end action; plans written
+``t: (A args) [d]``; the validator checks durations and over-all conditions (on the open
+interval), and the planner prints validated plans in that form."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from smtplan_amao.cli import main
+from smtplan_amao.encoding_config import EncodingConfig
+from smtplan_amao.errors import InputError
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import PlanStep, parse_plan, read_plan
+from smtplan_amao.plan_durative import durative_names, fold, unfold
+from smtplan_amao.planner import plan_task
+from smtplan_amao.validate import validate
+
+from .conftest import FIXTURES
+
+DUR = FIXTURES / "durative"
+
+
+def _task(domain: str, problem: str):
+    return load_task(DUR / f"{domain}-domain.pddl", DUR / f"{problem}-problem.pddl")
+
+
+def test_compiled_operators_and_goal() -> None:
+    task = _task("powerplant", "powerplant")
+    actions = {a.name for a in task.actions}
+    assert {"(run-engine@start e1)", "(run-engine@end e1)", "(pour@start e1 c1)"} <= actions
+    assert {p.name for p in task.processes} >= {"(run-engine@run e1)", "(pour@run e1 c2)"}
+    assert durative_names(task) == {"run-engine", "pour"}
+    assert task.init_values["(run-engine@clock e1)"] == 0
+
+
+@pytest.mark.parametrize(
+    ("domain", "problem", "plan", "kind"),
+    [
+        ("powerplant", "powerplant", "powerplant-valid", None),
+        ("powerplant", "powerplant", "powerplant-dry", "goal"),  # over all broken at t = 10
+        ("powerplant", "powerplant", "powerplant-short", "precondition"),  # not 20 s
+        ("tap", "tap", "tap-valid", None),
+        ("tap", "tap", "tap-long", "precondition"),  # longer than the reserve at the start
+        ("tap", "tap-drain", "tap-drain-valid", None),  # level 0 exactly at the end: fine
+        ("tap", "tap-drain", "tap-drain-late", "goal"),  # level 0 inside the drain
+    ],
+)
+def test_known_plans(domain: str, problem: str, plan: str, kind: str | None) -> None:
+    report = validate(_task(domain, problem), read_plan(DUR / f"{plan}.plan"))
+    if kind is None:
+        assert report.valid, report.describe()
+    else:
+        assert not report.valid and report.failure.kind == kind, report.describe()
+
+
+def test_fold_and_unfold_are_inverse() -> None:
+    task = _task("powerplant", "powerplant")
+    plan = read_plan(DUR / "powerplant-valid.plan")
+    compiled = unfold(plan, durative_names(task))
+    assert [s.action for s in compiled.steps][:2] == ["(pour@start e1 c2)", "(pour@end e1 c2)"]
+    back = fold(compiled)
+    assert [(s.time, s.action, s.duration) for s in back.steps] == [
+        (s.time, s.action, s.duration) for s in plan.steps
+    ]
+
+
+def test_a_durative_step_needs_its_duration() -> None:
+    task = _task("powerplant", "powerplant")
+    plan = parse_plan("0: (run-engine e1)\n; end 20\n")
+    plan.steps[0] = PlanStep(plan.steps[0].time, plan.steps[0].action, None)
+    with pytest.raises(InputError, match="without a duration"):
+        unfold(plan, durative_names(task))
+
+
+@pytest.mark.parametrize(
+    ("domain", "problem"), [("powerplant", "powerplant"), ("tap", "tap-drain")]
+)
+def test_planner_plans_validate_in_pddl21_form(domain: str, problem: str) -> None:
+    task = _task(domain, problem)
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 8))
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    folded = fold(out.plan)
+    assert all("@" not in s.action for s in folded.steps)
+    assert validate(task, folded).valid  # the printed form validates as well
+
+
+def test_cli_prints_durations(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    plan_file = tmp_path / "p.plan"
+    args = ["plan", str(DUR / "powerplant-domain.pddl"), str(DUR / "powerplant-problem.pddl")]
+    assert main([*args, "--plan-file", str(plan_file)]) == 0
+    out = capsys.readouterr().out
+    assert "(run-engine e1) [20.000]" in out and "@" not in out
+    domain, problem = args[1], args[2]
+    assert main(["validate", domain, problem, str(plan_file)]) == 0

@@ -1,0 +1,36 @@
+"""Numeric fluents without an initial value: fine when an effect assigns them before
+anything reads them; a model that reads one first is never printed as a plan."""
+
+from __future__ import annotations
+
+import pytest
+
+from smtplan_amao.encoding_config import EncodingConfig
+from smtplan_amao.errors import UnsupportedFeature
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.planner import plan_task
+
+DOMAIN = """(define (domain stopwatch) (:requirements :fluents :time)
+ (:predicates (on) (done))
+ (:functions (c) (total))
+ (:action go :parameters () :precondition (not (on)) :effect (and (on) (assign (c) 0)))
+ (:process tick :parameters () :precondition (on)
+   :effect (and (increase (c) (* #t 1)) (increase (total) (* #t 1))))
+ (:action stop :parameters () :precondition (and (on) (>= (c) 2))
+   :effect (and (not (on)) (done))))"""
+
+
+def test_assigned_before_read_is_planned(write) -> None:
+    domain = write("d.pddl", DOMAIN)
+    problem = write("p.pddl", "(define (problem s1) (:domain stopwatch) (:init (= (total) 0))"
+                    " (:goal (done)))")  # fmt: skip
+    out = plan_task(load_task(domain, problem), EncodingConfig(), bounds=range(0, 5))
+    assert out.status == "plan" and out.report.valid
+    assert [s.action for s in out.plan.steps] == ["(go)", "(stop)"]
+
+
+def test_read_before_any_value_is_named(write) -> None:
+    domain = write("d.pddl", DOMAIN)  # (total) flows while on, but has no value
+    problem = write("p.pddl", "(define (problem s2) (:domain stopwatch) (:init) (:goal (done)))")
+    with pytest.raises(UnsupportedFeature, match="read before it has a value"):
+        plan_task(load_task(domain, problem), EncodingConfig(), bounds=range(0, 5))
