@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import InputError, Position
+from .errors import InputError, Position, UnsupportedFeature
+
+MAX_DEPTH = 200  # deeper lists would exhaust Python's recursion in later passes
 
 
 @dataclass(frozen=True)
@@ -76,6 +78,12 @@ def parse_sexprs(
     top: list[SExpr] = []
     for kind, lexeme, pos in _scan(text, filename):
         if kind == "(":
+            if len(stack) >= MAX_DEPTH:
+                raise UnsupportedFeature(
+                    f"unsupported PDDL+ feature: lists nested more than {MAX_DEPTH} deep",
+                    pos,
+                    found="'('",
+                )
             stack.append((pos, []))
         elif kind == ")":
             if stack:

@@ -168,3 +168,22 @@ def test_pddl3_preference_in_a_goal_is_named_unsupported(write):
         load_task(STYLE / "fence-domain.pddl", write("p.pddl", text))
     assert "preferences (PDDL3)" in str(info.value)
     assert info.value.exit_code == ExitCode.UNSUPPORTED
+
+
+def test_very_deep_nesting_is_named_not_a_recursion_crash(write):
+    """A generated file nesting thousands of lists used to end in RecursionError."""
+    depth = 1000
+    goal = "(and " * depth + "(>= (x) 4)" + ")" * depth
+    text = (STYLE / "fence-problem.pddl").read_text().replace("(>= (x) 4)", goal)
+    with pytest.raises(UnsupportedFeature) as info:
+        load_task(STYLE / "fence-domain.pddl", write("p.pddl", text))
+    assert "lists nested more than 200 deep" in str(info.value)
+    assert info.value.position is not None and info.value.position.line == 3
+
+
+def test_nesting_below_the_limit_still_reads(write):
+    depth = 150
+    goal = "(and " * depth + "(>= (x) 4)" + ")" * depth
+    text = (STYLE / "fence-problem.pddl").read_text().replace("(>= (x) 4)", goal)
+    task = load_task(STYLE / "fence-domain.pddl", write("p.pddl", text))
+    assert ir.Compare(">=", Poly.var("(x)") - 4) in task.goal.items
