@@ -217,18 +217,31 @@ def report_text(records: list[Record], title: str = "Study", plot: str | None = 
     return "\n".join(parts)
 
 
+def common_problems(records: list[Record]) -> tuple[list[Record], int]:
+    """The runs on problems that every planner ran, and how many runs were left out:
+    coverage and PAR10 compare planners only on the same problems."""
+    groups = by_planner(records)
+    shared = set.intersection(*({r["problem"] for r in runs} for runs in groups.values()))
+    kept = [r for r in records if r["problem"] in shared]
+    return kept, len(records) - len(kept)
+
+
 def _limits_line(records: list[Record]) -> str:
     limits = {tuple(sorted((r.get("limits") or {}).items())) for r in records}
     shown = "; ".join(", ".join(f"{k} {v}" for k, v in sorted(dict(lim).items())) for lim in limits)
     return f"{len(records)} runs, {len(planners(records))} planners; limits per run: {shown}."
 
 
-def write_report(records: list[Record], out: Path, title: str = "Study") -> Path:
+def write_report(records: list[Record], out: Path, title: str = "Study", note: str = "") -> Path:
     """``report.md`` and ``par10.png`` in ``out``; the path of the report."""
     from .bench_compare import plot_par10
 
     out.mkdir(parents=True, exist_ok=True)
     plot = plot_par10(records, out / "par10.png")
     path = out / "report.md"
-    path.write_text(report_text(records, title, plot.name if plot else None), encoding="utf-8")
+    text = report_text(records, title, plot.name if plot else None)
+    if note:
+        head, _, rest = text.partition("\n\n")
+        text = f"{head}\n\n{note}\n\n{rest}"
+    path.write_text(text, encoding="utf-8")
     return path

@@ -28,6 +28,10 @@ from .bench_spawn import Limits
 
 ENHSP_JARS = {"enhsp": "enhsp-0.15", "enhsp-0.15": "enhsp-0.15", "enhsp-0.10": "enhsp-0.10"}
 CLAIMS = ("solved", "unsolvable", "timeout", "memout", "crashed", "error")
+# VAL's second opinion gets at most this long: with its fine tolerance it can take
+# minutes on a long plan of a few steps (ENHSP's MCU plans: 300 s and more), which made
+# VAL, not the planners, the bulk of a study's time; past it, VAL "cannot judge"
+VAL_TIMEOUT = 60.0
 
 
 @dataclass(frozen=True)
@@ -142,7 +146,7 @@ def check_plan(
     path = work / "checked.plan"
     path.write_text(plan_text)
     result: dict[str, Any] = {"ours": ours_verdict(problem, path, timeout)}
-    result["val"] = val_verdict(problem, path, timeout) if use_val else None
+    result["val"] = val_verdict(problem, path, min(timeout, VAL_TIMEOUT)) if use_val else None
     return result
 
 

@@ -185,21 +185,39 @@ def bench(suite: str, planner_names: tuple[str, ...], report_dir: str | None, **
 @click.argument("results", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
 @click.option("--out", type=click.Path(file_okay=False), help="Folder [default: RESULTS-report].")
 @click.option("--title", help="The report's title.")
-def report(results: tuple[str, ...], out: str | None, title: str | None) -> None:
+@click.option(
+    "--all-runs",
+    is_flag=True,
+    help="Keep runs on problems that not every planner ran [default: only common problems].",
+)
+def report(results: tuple[str, ...], out: str | None, title: str | None, all_runs: bool) -> None:
     """Markdown tables, coverage, PAR10, plan quality, plot and Wilcoxon test of RESULTS."""
     first = Path(results[0])
     folder = Path(out) if out else first.with_name(first.stem + "-report")
-    _write_report([Path(r) for r in results], folder, title)
+    _write_report([Path(r) for r in results], folder, title, common=not all_runs)
 
 
-def _write_report(results: Path | list[Path], out: Path, title: str | None) -> None:
-    from .bench_report import write_report
+def _write_report(
+    results: Path | list[Path], out: Path, title: str | None, common: bool = False
+) -> None:
+    from .bench_report import common_problems, write_report
 
     paths = results if isinstance(results, list) else [results]
     records = [r for p in paths for r in read_records(p)]
     if not records:
         raise InputError(f"no runs in {', '.join(map(str, paths))}")
-    path = write_report(records, out, title or f"Study {paths[0].stem}")
+    note = ""
+    if common:
+        records, dropped = common_problems(records)
+        if not records:
+            raise InputError("the planners of these studies ran no problem in common")
+        if dropped:
+            note = (
+                f"Only the {len({r['problem'] for r in records})} problems that every planner "
+                f"ran; {dropped} other runs left out (`report --all-runs` keeps them)."
+            )
+            click.echo(note, err=True)
+    path = write_report(records, out, title or f"Study {paths[0].stem}", note)
     click.echo(f"wrote {path}")
 
 

@@ -265,3 +265,15 @@ def test_enhsp_in_a_study(suite: Path, jar: str) -> None:
     if record["claimed"] == "solved":
         assert record["ours"]["verdict"] in ("valid", "invalid")
         assert record["figures"]["expanded_nodes"] is not None
+
+
+def test_report_compares_planners_on_common_problems_only(tmp_path: Path) -> None:
+    from smtplan_amao.bench_report import common_problems
+
+    def run(planner: str, problem: str) -> dict:
+        return {"planner": planner, "problem": problem, "status": "solved", "cpu_s": 1.0}
+
+    records = [run("a", "p1"), run("a", "p2"), run("b", "p2"), run("b", "p3")]
+    kept, dropped = common_problems(records)
+    assert [(r["planner"], r["problem"]) for r in kept] == [("a", "p2"), ("b", "p2")]
+    assert dropped == 2
