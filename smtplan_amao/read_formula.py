@@ -23,6 +23,7 @@ ARITHMETIC = ("+", "-", "*", "/")
 # functions of other PDDL dialects that have no polynomial form
 MATH_FUNCTIONS = ("sin", "cos", "tan", "sqrt", "exp", "log", "abs", "min", "max")
 NUMERIC_EFFECTS = ("assign", "increase", "decrease", "scale-up", "scale-down")
+MAX_POWER = 32  # (^ e n) is expanded into a product of n factors
 
 
 @dataclass(frozen=True)
@@ -171,8 +172,10 @@ def _read_power(node: SList, ctx: Context, scope: Scope, allow_time: bool) -> S.
     if len(node.items) != 3:
         raise ctx.error("malformed '^'", node, expected="(^ expression n)")
     exponent = parse_number(getattr(node.items[2], "text", ""))
-    if exponent is None or exponent.denominator != 1 or exponent < 0:
-        raise ctx.unsupported("'^' with an exponent that is not a natural number", node)
+    if exponent is None or exponent.denominator != 1 or not 0 <= exponent <= MAX_POWER:
+        raise ctx.unsupported(
+            f"'^' with an exponent that is not a natural number <= {MAX_POWER}", node
+        )
     base = read_num(node.items[1], ctx, scope, allow_time)
     if exponent == 0:
         return S.Num(Fraction(1))

@@ -187,3 +187,13 @@ def test_nesting_below_the_limit_still_reads(write):
     text = (STYLE / "fence-problem.pddl").read_text().replace("(>= (x) 4)", goal)
     task = load_task(STYLE / "fence-domain.pddl", write("p.pddl", text))
     assert ir.Compare(">=", Poly.var("(x)") - 4) in task.goal.items
+
+
+def test_huge_power_is_named_instead_of_expanded(write):
+    """(^ e n) is expanded into n factors; ENHSP sets use n = 2, so n is capped at 32."""
+    text = (
+        (STYLE / "fence-problem.pddl").read_text().replace("(>= (x) 4)", "(>= (^ (x) 1000000) 4)")
+    )
+    with pytest.raises(UnsupportedFeature) as info:
+        load_task(STYLE / "fence-domain.pddl", write("p.pddl", text))
+    assert "exponent that is not a natural number <= 32" in str(info.value)
