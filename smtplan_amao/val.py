@@ -137,8 +137,11 @@ def translate_plan(plan: Plan, tolerance: Fraction = DEFAULT_TOLERANCE) -> tuple
                 f"{val_time(tolerance)} before the next step at {val_time(later)}"
             )
         for k, step in enumerate(steps):
-            lines.append(f"{val_time(time + k * tolerance)}: {step.action}")
-        last = final
+            duration = f" [{val_time(step.duration)}]" if step.duration else ""
+            lines.append(f"{val_time(time + k * tolerance)}: {step.action}{duration}")
+            if step.duration:  # a durative action ends at start + duration
+                final = max(final, time + k * tolerance + step.duration)
+        last = final if last is None else max(last, final)
     end = plan.end()
     needs_end = last is None or end > last
     if needs_end:

@@ -94,3 +94,29 @@ def test_cli_prints_durations(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert "(run-engine e1) [20.000]" in out and "@" not in out
     domain, problem = args[1], args[2]
     assert main(["validate", domain, problem, str(plan_file)]) == 0
+
+
+@pytest.mark.parametrize(
+    ("problem", "plan"),
+    [
+        ("powerplant", "powerplant-valid"),
+        ("powerplant", "powerplant-dry"),
+        ("powerplant", "powerplant-short"),
+        ("tap", "tap-valid"),
+        ("tap", "tap-long"),
+        ("tap-drain", "tap-drain-valid"),
+        ("tap-drain", "tap-drain-late"),
+    ],
+)
+def test_val_agrees_on_the_known_plans(problem: str, plan: str) -> None:
+    from smtplan_amao.val import ValUnavailable, validate_with_val
+
+    domain = "powerplant" if problem == "powerplant" else "tap"
+    paths = (DUR / f"{domain}-domain.pddl", DUR / f"{problem}-problem.pddl")
+    steps = read_plan(DUR / f"{plan}.plan")
+    try:
+        verdict = validate_with_val(*paths, steps)
+    except ValUnavailable as exc:
+        pytest.skip(f"VAL not available: {exc}")
+    ours = validate(load_task(*paths), steps).valid
+    assert verdict.verdict == ("valid" if ours else "invalid"), verdict.output
