@@ -175,15 +175,22 @@ def _durations(node: SExpr, ctx: Context, parts: Parts, when: str = "") -> None:
     parts.durations.append((head, lst.items[2]))
 
 
-def _conditions(node: SExpr, ctx: Context, parts: Parts) -> None:
-    lst = expect_list(node, ctx, "a condition such as (at start (p))")
+def _conjuncts(node: SExpr, ctx: Context, what: str) -> list[SList]:
+    """The parts of nested ``(and ...)`` lists (an empty list has none)."""
+    lst = expect_list(node, ctx, what)
     if not lst.items:
-        return
-    head = head_of(lst)
-    if head == "and":
-        for item in lst.items[1:]:
-            _conditions(item, ctx, parts)
-        return
+        return []
+    if head_of(lst) != "and":
+        return [lst]
+    return [part for item in lst.items[1:] for part in _conjuncts(item, ctx, what)]
+
+
+def _conditions(node: SExpr, ctx: Context, parts: Parts) -> None:
+    for lst in _conjuncts(node, ctx, "a condition such as (at start (p))"):
+        _condition(lst, ctx, parts)
+
+
+def _condition(lst: SList, ctx: Context, parts: Parts) -> None:
     slot = _timed(lst, {("at", "start"): parts.at_start, ("at", "end"): parts.at_end,
                         ("over", "all"): parts.over_all})  # fmt: skip
     if slot is None:
@@ -194,14 +201,12 @@ def _conditions(node: SExpr, ctx: Context, parts: Parts) -> None:
 
 
 def _effects(node: SExpr, ctx: Context, parts: Parts) -> None:
-    lst = expect_list(node, ctx, "an effect such as (at end (p))")
-    if not lst.items:
-        return
+    for lst in _conjuncts(node, ctx, "an effect such as (at end (p))"):
+        _effect(lst, ctx, parts)
+
+
+def _effect(lst: SList, ctx: Context, parts: Parts) -> None:
     head = head_of(lst)
-    if head == "and":
-        for item in lst.items[1:]:
-            _effects(item, ctx, parts)
-        return
     slot = _timed(lst, {("at", "start"): parts.start_effects, ("at", "end"): parts.end_effects})
     if slot is not None:
         slot.append(lst.items[2])
