@@ -170,4 +170,38 @@ def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, Validati
         raise InternalError(
             "the planner produced a plan the validator rejects:\n" + report.describe()
         )
+    return tidy_times(task, plan, report)
+
+
+def _decimal(t: Fraction, places: int = 12) -> bool:
+    return (t * 10**places).denominator == 1
+
+
+def tidy_times(
+    task: ir.Task, plan: Plan, report: ValidationReport
+) -> tuple[Plan, ValidationReport]:
+    """Short decimal times in place of a model's long ones (nonlinear solving picks
+    dyadic sample points such as 10.900000000000002131628...), when the validator
+    accepts the rounded plan; otherwise the plan as it is."""
+    times = [s.time for s in plan.steps] + [plan.end()]
+    if all(_decimal(t) for t in times):
+        return plan, report
+    for den in DENOMINATORS[:3]:
+        for mode in ("near", "up", "down"):
+            steps = [
+                PlanStep(_round_time(s.time, den, mode), s.action, s.duration) for s in plan.steps
+            ]
+            end = _round_time(plan.end(), den, mode)
+            candidate = Plan(steps=steps, end_time=max([end, *(s.time for s in steps)]))
+            verdict = validate(task, candidate)
+            if verdict.valid:
+                return candidate, verdict
     return plan, report
+
+
+def _round_time(t: Fraction, den: int, mode: str) -> Fraction:
+    if _decimal(t):
+        return t
+    scaled = t * den
+    k = {"near": round(scaled), "up": math.ceil(scaled), "down": math.floor(scaled)}[mode]
+    return Fraction(k, den)

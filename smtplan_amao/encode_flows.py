@@ -14,7 +14,7 @@ from fractions import Fraction
 from math import factorial
 
 from .errors import UnsupportedFeature
-from .ir import GroundProcess
+from .ir import GroundProcess, RateTerm
 from .poly import Monomial, Poly
 
 ACT = "@act:"
@@ -70,9 +70,46 @@ def trajectory(g: Poly, field: dict[str, Poly], max_degree: int) -> Poly:
             break
         result = result + term * tau**k * Fraction(1, factorial(k))
     raise UnsupportedFeature(
-        "a continuous flow that is not polynomial in time (or deeper than the chain limit)",
+        f"a chain of flows deeper than {max_degree} (max_taylor_degree)",
         found=str(g),
-        hint="raise max_taylor_degree in the encoding preset for longer chains",
+        hint="raise max_taylor_degree in the encoding preset",
+    )
+
+
+def check_polynomial(processes: tuple[GroundProcess, ...]) -> None:
+    """Flows are polynomial in time exactly when no fluent's rate depends, through the
+    chain of rates, on that fluent itself (x' = -k x is exponential, v' = -c v^2 is
+    not polynomial, a rotation x' = y, y' = -x is trigonometric): name such a cycle."""
+    reads: dict[str, list[tuple[str, RateTerm, GroundProcess]]] = {}
+    for proc in processes:
+        for term in proc.rates:
+            for var in sorted(term.rate.variables()):
+                reads.setdefault(term.fluent, []).append((var, term, proc))
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+
+    def visit(f: str, path: list[tuple[str, RateTerm, GroundProcess]]) -> None:
+        state[f] = 1
+        for var, term, proc in reads.get(f, []):
+            step = [*path, (f, term, proc)]
+            if state.get(var) == 1:
+                _cycle(step[next(i for i, s in enumerate(step) if s[0] == var) :])
+            if var in reads and not state.get(var):
+                visit(var, step)
+        state[f] = 2
+
+    for fluent in sorted(reads):
+        if not state.get(fluent):
+            visit(fluent, [])
+
+
+def _cycle(steps: list[tuple[str, RateTerm, GroundProcess]]) -> None:
+    names = " <- ".join(f for f, _, _ in steps) + f" <- {steps[0][0]}"
+    first = steps[0]
+    raise UnsupportedFeature(
+        "a continuous flow that is not polynomial in time (a rate depends on the fluent it"
+        f" changes: {names}; in {first[2].name})",
+        position=first[1].pos,
+        found=f"the rate {first[1].rate} of {first[0]}",
     )
 
 

@@ -20,7 +20,7 @@ from . import ir
 from .backend_registry import Backend
 from .encode_cone import cond_vars, cone_of_influence, effect_writes, reads
 from .encode_effects import apply_guarded
-from .encode_flows import act_symbol, vector_field
+from .encode_flows import act_symbol, check_polynomial, vector_field
 from .encode_terms import Conditions, Motion, SymState, smt_name
 from .encode_zero import ZeroCrossing
 from .encoding_config import EncodingConfig
@@ -48,6 +48,7 @@ class HappeningEncoder:
         self.task = cone_of_influence(task) if config.cone_of_influence else task
         self.config, self.b = config, backend
         self.conds = Conditions(backend, dict(task.static_values))
+        check_polynomial(self.task.processes)
         self.field = vector_field(self.task.processes)
         self.zero = ZeroCrossing(self, self.task, self.field, config)
         self.happenings: list[HappeningVars] = []

@@ -174,7 +174,7 @@ class Grounder:
                 )
             elif isinstance(item, S.ContinuousEffect):
                 rate = self._defined(item.rate, b) * item.sign
-                rates.append(ir.RateTerm(self._fluent(item.fluent, b), rate))
+                rates.append(ir.RateTerm(self._fluent(item.fluent, b), rate, item.pos))
             elif isinstance(item, S.When):
                 out.extend(self._when(item, b, rates))
             else:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Literal
 
+from .errors import Position
 from .poly import Poly
 
 CompareOp = Literal["<", "<=", "=", ">=", ">", "!="]
@@ -97,6 +98,7 @@ class RateTerm:
 
     fluent: str
     rate: Poly
+    pos: Position | None = field(default=None, compare=False)  # the continuous effect
 
 
 # -- ground operators ---------------------------------------------------------

@@ -34,3 +34,21 @@ def test_read_before_any_value_is_named(write) -> None:
     problem = write("p.pddl", "(define (problem s2) (:domain stopwatch) (:init) (:goal (done)))")
     with pytest.raises(UnsupportedFeature, match="read before it has a value"):
         plan_task(load_task(domain, problem), EncodingConfig(), bounds=range(0, 5))
+
+
+LEAK = """(define (domain leak) (:requirements :fluents :time)
+ (:predicates (open) (done))
+ (:functions (heat))
+ (:process leak :parameters () :precondition (open)
+   :effect (decrease (heat) (* #t (* 0.5 (heat)))))
+ (:action finish :parameters () :precondition (< (heat) 1) :effect (done)))"""
+
+
+def test_an_exponential_flow_is_named_with_its_place(write) -> None:
+    domain = write("d.pddl", LEAK)
+    problem = write("p.pddl", "(define (problem l1) (:domain leak) (:init (open) (= (heat) 10))"
+                    " (:goal (done)))")  # fmt: skip
+    with pytest.raises(UnsupportedFeature) as info:
+        plan_task(load_task(domain, problem), EncodingConfig(), bounds=range(0, 3))
+    text = str(info.value)
+    assert text.startswith(f"{domain}:5:") and "(heat) <- (heat)" in text and "(leak)" in text

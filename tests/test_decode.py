@@ -1,0 +1,44 @@
+"""Decoding: nonlinear models with long dyadic times give plans with short decimal times
+when the validator accepts them (``tidy_times``)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from smtplan_amao.decode import tidy_times
+from smtplan_amao.encoding_config import EncodingConfig
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import Plan, PlanStep
+from smtplan_amao.planner import plan_task
+from smtplan_amao.validate import validate
+
+from .conftest import FIXTURES
+
+CART = (FIXTURES / "decode" / "cart-domain.pddl", FIXTURES / "decode" / "cart-problem.pddl")
+
+
+def _short(t: Fraction) -> bool:
+    return (t * 10**12).denominator == 1
+
+
+def test_optimised_cart_plan_has_short_times() -> None:
+    task = load_task(*CART)
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 4), optimize=True, time_limit=120)
+    assert out.status == "plan" and validate(task, out.plan).valid
+    assert all(_short(s.time) for s in out.plan.steps) and _short(out.plan.end())
+
+
+def test_tidy_rounds_a_valid_plan_and_keeps_it_valid() -> None:
+    task = load_task(*CART)
+    plan = plan_task(task, EncodingConfig(), bounds=range(0, 4), time_limit=120).plan
+    tiny = Fraction(1, 2**60)  # a dyadic offset of the kind nonlinear models carry
+    ugly = Plan(
+        steps=[PlanStep(s.time + (tiny if s.time else 0), s.action) for s in plan.steps],
+        end_time=plan.end() + tiny,
+    )
+    report = validate(task, ugly)
+    assert report.valid, report.describe()
+    tidy, tidy_report = tidy_times(task, ugly, report)
+    assert tidy_report.valid and validate(task, tidy).valid
+    assert all(_short(s.time) for s in tidy.steps) and _short(tidy.end())
+    assert not all(_short(s.time) for s in ugly.steps)
