@@ -61,8 +61,8 @@ def load_suite(path: str | os.PathLike[str], where: dict[str, str] | None = None
         problems = _from_folder(path)
     else:
         raise FileNotFoundError(f"no suite at {path} (a folder or a manifest CSV)")
-    where = where or {}
-    return [p for p in problems if all(str(p.params.get(k, "")) == v for k, v in where.items())]
+    wanted = {k: v.split(",") for k, v in (where or {}).items()}  # task=1,2: either
+    return [p for p in problems if all(str(p.params.get(k, "")) in v for k, v in wanted.items())]
 
 
 def _from_manifest(manifest: Path) -> list[Problem]:

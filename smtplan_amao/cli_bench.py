@@ -59,8 +59,8 @@ def _limit_options(func: Any) -> Any:
         click.option(
             "--where",
             multiple=True,
-            metavar="KEY=VALUE",
-            help="Only problems whose manifest column KEY is VALUE (repeatable).",
+            metavar="KEY=VALUE[,VALUE...]",
+            help="Only problems whose manifest column KEY is one of the VALUEs (repeatable).",
         ),
         click.option("--max-problems", type=click.IntRange(1), help="The first N problems only."),
         click.option(

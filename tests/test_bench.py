@@ -277,3 +277,10 @@ def test_report_compares_planners_on_common_problems_only(tmp_path: Path) -> Non
     kept, dropped = common_problems(records)
     assert [(r["planner"], r["problem"]) for r in kept] == [("a", "p2"), ("b", "p2")]
     assert dropped == 2
+
+
+def test_where_accepts_alternatives(suite: Path) -> None:
+    one = load_suite(suite, {"task": "1"})
+    both = load_suite(suite, {"task": "1,2"})
+    assert one and {str(p.params["task"]) for p in both} == {"1", "2"}
+    assert len(both) > len(one) and all(p in both for p in one)
