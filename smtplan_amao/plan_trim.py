@@ -26,13 +26,15 @@ def _objects(step: PlanStep) -> set[str]:
 
 def _candidates(steps: list[PlanStep]) -> Iterator[tuple[int, ...]]:
     """Single steps from the last one back, then each step with its next partner: the
-    first later step on a common object (a stop for its start, say)."""
+    first later step on a common object (a stop for its start, say), or for a step
+    without objects the next step without objects (the end of a durative action)."""
     for i in reversed(range(len(steps))):
         yield (i,)
     for i in reversed(range(len(steps))):
-        shared = _objects(steps[i])
+        mine = _objects(steps[i])
         for j in range(i + 1, len(steps)):
-            if shared & _objects(steps[j]):
+            theirs = _objects(steps[j])
+            if mine & theirs or not (mine or theirs):  # parameterless: the next such step
                 yield (i, j)
                 break
 

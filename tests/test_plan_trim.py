@@ -53,3 +53,17 @@ def test_an_exhausted_budget_returns_the_plan_unchanged() -> None:
     report = validate(task, padded)
     trimmed, _ = trim_plan(task, padded, report, budget_s=0.0)
     assert trimmed is padded
+
+
+def test_an_unneeded_parameterless_durative_action_is_dropped() -> None:
+    durative = FIXTURES / "durative"
+    task = load_task(durative / "tap-domain.pddl", durative / "tap-problem.pddl")
+    plan = read_plan(durative / "tap-valid.plan")  # open-tap [4.5]: fills the goal
+    compiled = validate(task, plan).plan  # as A@start / A@end steps
+    extra = [PlanStep(Fraction(5), "(drain@start)"), PlanStep(Fraction(10), "(drain@end)")]
+    padded = Plan(steps=compiled.steps + extra, end_time=Fraction(11))
+    report = validate(task, padded)
+    assert report.valid, report.describe()
+    trimmed, trimmed_report = trim_plan(task, padded, report)
+    assert [s.action for s in trimmed.steps] == [s.action for s in compiled.steps]
+    assert trimmed_report.valid
