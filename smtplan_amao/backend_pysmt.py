@@ -84,6 +84,11 @@ class PysmtBackend:
         self.assertions.append(term)
         self.solver.add_assertion(term)
 
+    can_reseed = False  # pysmt's factory sets no random seed: no restarts
+
+    def reseed(self, seed: int) -> None:
+        raise NotImplementedError("the pysmt back end has no restarts")
+
     def reset(self) -> None:
         self.solver = self.env.factory.Solver(name=self.solver_name, logic=None)
         self.assertions = []

@@ -28,8 +28,11 @@ _COMPARE = {
 class Z3Backend:
     name = "z3"
 
+    can_reseed = True
+
     def __init__(self, preprocess: bool = False) -> None:
         self.preprocess = preprocess
+        self.seed = 0
         self.ctx = z3.Context()
         self.solver = self._new_solver()
         self.assertions: list[Term] = []
@@ -42,8 +45,12 @@ class Z3Backend:
         eliminates the defined variables (``v = expr``, of which the encoding has many).
         It re-runs the tactic at every check, so it is not incremental inside z3."""
         if self.preprocess:
-            return z3.Then(*PREPROCESS, "smt", ctx=self.ctx).solver()
-        return z3.Solver(ctx=self.ctx)
+            smt = z3.With("smt", random_seed=self.seed, ctx=self.ctx) if self.seed else "smt"
+            return z3.Then(*PREPROCESS, smt, ctx=self.ctx).solver()
+        solver = z3.Solver(ctx=self.ctx)
+        if self.seed:
+            solver.set("random_seed", self.seed)
+        return solver
 
     # -- terms ----------------------------------------------------------------
     def real(self, name: str) -> Term:
@@ -134,6 +141,14 @@ class Z3Backend:
         """Drop every assertion (a fresh solver, same terms)."""
         self.solver = self._new_solver()
         self.assertions = []
+
+    def reseed(self, seed: int) -> None:
+        """A fresh solver with another random seed and the same assertions: a restart
+        (z3's run times on these formulas are heavy-tailed)."""
+        self.seed = seed
+        self.solver = self._new_solver()
+        for term in self.assertions:
+            self.solver.add(term)
 
     def check(self, assumptions: Sequence[Term], timeout_s: float | None) -> str:
         if timeout_s is not None:

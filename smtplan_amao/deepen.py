@@ -59,8 +59,7 @@ def deepen(
             enc.b.reason = "time limit reached while encoding"
             result.status = "unknown"
             return result
-        remaining = None if deadline is None else max(0.001, deadline - time.time())
-        answer = enc.b.check([lit], remaining)
+        answer = check_with_restarts(enc, lit, deadline)
         record = BoundRecord(n, answer, encoded - start, time.perf_counter() - encoded)
         if measure:
             record.variables, record.assertions = enc.b.size()
@@ -71,3 +70,25 @@ def deepen(
             result.status, result.bound = answer, n
             return result
     return result
+
+
+def _remaining(deadline: float | None) -> float | None:
+    return None if deadline is None else max(0.001, deadline - time.time())
+
+
+def check_with_restarts(enc: HappeningEncoder, lit: object, deadline: float | None) -> str:
+    """One check; with ``restart_base_s`` a sequence of checks of 1, 2, 4, ... times that
+    base, each by a fresh solver with a new random seed, until an answer or the deadline
+    (restarts cut the heavy tail of the solver's run times)."""
+    b, base = enc.b, enc.config.restart_base_s
+    if base <= 0 or not getattr(b, "can_reseed", False):
+        return b.check([lit], _remaining(deadline))
+    budget, seed = base, 0
+    while True:
+        left = _remaining(deadline)
+        answer = b.check([lit], budget if left is None else min(budget, left))
+        timed_out = answer == "unknown" and any(w in b.reason for w in ("timeout", "canceled"))
+        if not timed_out or (left is not None and left <= budget):
+            return answer
+        seed, budget = seed + 1, budget * 2
+        b.reseed(seed)

@@ -35,6 +35,7 @@ class EncodingConfig:
     solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
     max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
     trim_plan: bool = True  # post-pass: drop the steps the validator shows unneeded
+    restart_base_s: float = 0.0  # > 0: a check that times out restarts (new seed), 2x longer
 
     def __post_init__(self) -> None:
         if self.actions_per_happening < 1:

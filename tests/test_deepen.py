@@ -60,3 +60,41 @@ def test_empty_deepening_range_is_no_plan() -> None:
     task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
     out = plan_task(task, EncodingConfig(), bounds=range(0, 2))
     assert out.status == "no-plan-in-bound" and out.plan is None
+
+
+def test_restarts_give_the_same_verdicts() -> None:
+    config = EncodingConfig(restart_base_s=0.001)  # every check times out at first
+    for domain, problem in PROBLEMS:
+        assert verdicts(domain, problem, "z3", config) == verdicts(
+            domain, problem, "z3", EncodingConfig()
+        )
+    task = load_task(FIX / "tank-domain.pddl", FIX / "tank-problem.pddl")
+    out = plan_task(task, config, bounds=range(0, 4))
+    assert out.status == "plan" and out.report.valid
+
+
+def test_pysmt_ignores_restarts() -> None:
+    config = EncodingConfig(restart_base_s=0.001)
+    assert verdicts("tank", "tank", "pysmt", config) == verdicts("tank", "tank", "z3", config)
+
+
+def test_a_timed_out_check_restarts_with_a_new_seed() -> None:
+    from smtplan_amao.deepen import check_with_restarts
+
+    task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
+    enc = HappeningEncoder(task, EncodingConfig(restart_base_s=1.0), make_backend("z3", True))
+    while len(enc.happenings) <= 2:
+        enc.extend()
+    calls: list[float | None] = []
+    check = enc.b.check
+
+    def slow_first(assumptions, timeout_s):  # the first check "times out"
+        calls.append(timeout_s)
+        if len(calls) == 1:
+            enc.b.reason = "timeout"
+            return "unknown"
+        return check(assumptions, timeout_s)
+
+    enc.b.check = slow_first
+    assert check_with_restarts(enc, enc.end_literal(2), None) == "sat"
+    assert enc.b.seed == 1 and calls[1] == 2 * calls[0]
