@@ -190,20 +190,35 @@ def bench(suite: str, planner_names: tuple[str, ...], report_dir: str | None, **
     is_flag=True,
     help="Keep runs on problems that not every planner ran [default: only common problems].",
 )
-def report(results: tuple[str, ...], out: str | None, title: str | None, all_runs: bool) -> None:
+@click.option(
+    "--where",
+    multiple=True,
+    metavar="KEY=VALUE[,VALUE...]",
+    help="Only runs whose problem parameter KEY is one of the VALUEs (repeatable).",
+)
+def report(
+    results: tuple[str, ...], out: str | None, title: str | None, all_runs: bool, where: tuple
+) -> None:
     """Markdown tables, coverage, PAR10, plan quality, plot and Wilcoxon test of RESULTS."""
     first = Path(results[0])
     folder = Path(out) if out else first.with_name(first.stem + "-report")
-    _write_report([Path(r) for r in results], folder, title, common=not all_runs)
+    wanted = {k: v.split(",") for k, v in (_pair(w) for w in where)}
+    _write_report([Path(r) for r in results], folder, title, not all_runs, wanted)
 
 
 def _write_report(
-    results: Path | list[Path], out: Path, title: str | None, common: bool = False
+    results: Path | list[Path],
+    out: Path,
+    title: str | None,
+    common: bool = False,
+    where: dict[str, list[str]] | None = None,
 ) -> None:
     from .bench_report import common_problems, write_report
 
     paths = results if isinstance(results, list) else [results]
     records = [r for p in paths for r in read_records(p)]
+    for key, values in (where or {}).items():
+        records = [r for r in records if str((r.get("params") or {}).get(key, "")) in values]
     if not records:
         raise InputError(f"no runs in {', '.join(map(str, paths))}")
     note = ""

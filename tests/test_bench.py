@@ -150,6 +150,9 @@ def test_study_end_to_end_with_report_and_plot(suite: Path, tmp_path: Path) -> N
     assert text.count("claimed solved |") >= 1  # the short plans are listed as disagreements
     assert "goal does not hold" in text
     assert (tmp_path / "runs.jsonl.meta.json").is_file()
+    only = tmp_path / "task2"
+    assert main(["report", str(results), "--out", str(only), "--where", "task=2"]) == 0
+    assert "4 runs, 2 planners" in (only / "report.md").read_text()
 
 
 def test_killed_study_resumes_without_repeating_or_losing(suite: Path, tmp_path: Path) -> None:
