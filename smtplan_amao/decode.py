@@ -61,8 +61,9 @@ def _snapshot(enc: HappeningEncoder, n: int) -> list[tuple[Pattern, Any]]:
 
 def _layouts(snap: list[tuple[Pattern, Any]]) -> list[list[Entry]]:
     """The model's schedule with rational times; then, around the first irrational acting
-    (or end) happening, a free happening (the event at the irrational instant) inserted
-    before it (its actions rounded up) or after it (rounded down)."""
+    (or end) happening, and then around every one, a free happening (the event at the
+    irrational instant) inserted before it (its actions rounded up) or after it (rounded
+    down)."""
     last = len(snap) - 1
     empty = [[False] * len(slot) for slot in snap[0][0]]
     base: list[Entry] = []
@@ -72,12 +73,20 @@ def _layouts(snap: list[tuple[Pattern, Any]]) -> list[list[Entry]]:
         base.append((pattern, value if acting or i == last else None, mode))
     layouts = [base]
     irrational = [i for i, e in enumerate(base) if e[1] is not None and not _rational(e[1])]
-    if irrational:
-        j = irrational[0]
-        pattern, value, _ = base[j]
-        free: Entry = (empty, None, "near")
-        layouts.append(base[:j] + [free, (pattern, value, "up")] + base[j + 1 :])
-        layouts.append(base[:j] + [(pattern, value, "down"), free] + base[j + 1 :])
+    free: Entry = (empty, None, "near")
+    for chosen in ([irrational[0]], irrational) if irrational else ():
+        # the event at each chosen instant keeps a happening of its own, the actions move
+        # just after it (rounded up) or just before it (rounded down)
+        for mode, before in (("up", True), ("down", False)):
+            layout: list[Entry] = []
+            for i, (pattern, value, m) in enumerate(base):
+                if i not in chosen:
+                    layout.append((pattern, value, m))
+                    continue
+                moved: Entry = (pattern, value, mode)
+                layout.extend([free, moved] if before else [moved, free])
+            if layout not in layouts:
+                layouts.append(layout)
     return layouts
 
 

@@ -42,3 +42,16 @@ def test_tidy_rounds_a_valid_plan_and_keeps_it_valid() -> None:
     assert tidy_report.valid and validate(task, tidy).valid
     assert all(_short(s.time) for s in tidy.steps) and _short(tidy.end())
     assert not all(_short(s.time) for s in ugly.steps)
+
+
+def test_layouts_give_every_irrational_instant_a_happening_of_its_own() -> None:
+    from smtplan_amao.decode import _layouts
+
+    act, idle = [[True]], [[False]]
+    snap = [(act, Fraction(0)), (act, 17.4757), (act, 19.5244), (act, Fraction(27))]
+    layouts = _layouts(snap)
+    lengths = sorted(len(layout) for layout in layouts)
+    assert lengths == [4, 5, 5, 6, 6]  # the model; one free happening; one per instant
+    both = [lay for lay in layouts if len(lay) == 6 and lay[1][0] == idle]
+    assert both and [e[0] for e in both[0]] == [act, idle, act, idle, act, act]
+    assert [e[2] for e in both[0]][2:5:2] == ["up", "up"]
