@@ -14,6 +14,8 @@ from pathlib import Path
 
 from .encode_happening import HappeningEncoder
 
+NO_FLOW = ("none", "constant")  # motion linear in time: a linear formula
+
 
 @dataclass
 class BoundRecord:
@@ -76,12 +78,19 @@ def _remaining(deadline: float | None) -> float | None:
     return None if deadline is None else max(0.001, deadline - time.time())
 
 
+def _restarting(enc: HappeningEncoder) -> bool:
+    """Restarts pay on nonlinear formulas (motion not linear in time), whose solving
+    times are heavy-tailed; on linear ones they cost more than they save."""
+    mode = enc.config.restarts
+    return mode == "always" or (mode == "nonlinear" and enc.task.flow_kind() not in NO_FLOW)
+
+
 def check_with_restarts(enc: HappeningEncoder, lit: object, deadline: float | None) -> str:
-    """One check; with ``restart_base_s`` a sequence of checks of 1, 2, 4, ... times that
-    base, each by a fresh solver with a new random seed, until an answer or the deadline
-    (restarts cut the heavy tail of the solver's run times)."""
+    """One check; with restarts a sequence of checks of 1, 2, 4, ... times
+    ``restart_base_s``, each by a fresh solver with a new random seed, until an answer or
+    the deadline (restarts cut the heavy tail of the solver's run times)."""
     b, base = enc.b, enc.config.restart_base_s
-    if base <= 0 or not getattr(b, "can_reseed", False):
+    if base <= 0 or not getattr(b, "can_reseed", False) or not _restarting(enc):
         return b.check([lit], _remaining(deadline))
     budget, seed = base, 0
     while True:

@@ -35,13 +35,18 @@ class EncodingConfig:
     solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
     max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
     trim_plan: bool = True  # post-pass: drop the steps the validator shows unneeded
-    restart_base_s: float = 0.0  # > 0: a check that times out restarts (new seed), 2x longer
+    restarts: str = "nonlinear"  # "off", "nonlinear" (motion not linear in time), "always"
+    restart_base_s: float = 2.0  # a check timed out after this restarts (new seed), 2x longer
 
     def __post_init__(self) -> None:
         if self.actions_per_happening < 1:
             raise InputError("actions_per_happening must be at least 1")
         if self.cascade_depth < 1:
             raise InputError("cascade_depth must be at least 1")
+        if self.restarts not in ("off", "nonlinear", "always"):
+            raise InputError(
+                "unknown restarts mode", expected="off, nonlinear or always", found=self.restarts
+            )
         if self.zero_crossing not in ("guarded", "all"):
             raise InputError(
                 "unknown zero_crossing style", expected="guarded or all", found=self.zero_crossing

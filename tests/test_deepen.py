@@ -63,7 +63,8 @@ def test_empty_deepening_range_is_no_plan() -> None:
 
 
 def test_restarts_give_the_same_verdicts() -> None:
-    config = EncodingConfig(restart_base_s=0.001)  # every check times out at first
+    # every check times out at first
+    config = EncodingConfig(restarts="always", restart_base_s=0.001)
     for domain, problem in PROBLEMS:
         assert verdicts(domain, problem, "z3", config) == verdicts(
             domain, problem, "z3", EncodingConfig()
@@ -74,7 +75,7 @@ def test_restarts_give_the_same_verdicts() -> None:
 
 
 def test_pysmt_ignores_restarts() -> None:
-    config = EncodingConfig(restart_base_s=0.001)
+    config = EncodingConfig(restarts="always", restart_base_s=0.001)
     assert verdicts("tank", "tank", "pysmt", config) == verdicts("tank", "tank", "z3", config)
 
 
@@ -82,7 +83,8 @@ def test_a_timed_out_check_restarts_with_a_new_seed() -> None:
     from smtplan_amao.deepen import check_with_restarts
 
     task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
-    enc = HappeningEncoder(task, EncodingConfig(restart_base_s=1.0), make_backend("z3", True))
+    config = EncodingConfig(restarts="always", restart_base_s=1.0)
+    enc = HappeningEncoder(task, config, make_backend("z3", True))
     while len(enc.happenings) <= 2:
         enc.extend()
     calls: list[float | None] = []
@@ -98,3 +100,14 @@ def test_a_timed_out_check_restarts_with_a_new_seed() -> None:
     enc.b.check = slow_first
     assert check_with_restarts(enc, enc.end_literal(2), None) == "sat"
     assert enc.b.seed == 1 and calls[1] == 2 * calls[0]
+
+
+def test_default_restarts_only_nonlinear_tasks() -> None:
+    from smtplan_amao.deepen import _restarting
+
+    linear = load_task(FIX / "tank-domain.pddl", FIX / "tank-problem.pddl")
+    falling = load_task(FIX / "fall-domain.pddl", FIX / "fall-problem.pddl")
+    assert linear.flow_kind() == "constant" and falling.flow_kind() != "constant"
+    for task, expected in ((linear, False), (falling, True)):
+        enc = HappeningEncoder(task, EncodingConfig(), make_backend("z3", True))
+        assert _restarting(enc) is expected
