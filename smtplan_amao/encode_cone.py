@@ -12,20 +12,14 @@ from __future__ import annotations
 from dataclasses import replace
 
 from . import ir
+from .simplify import cond_names
 
 Operator = ir.GroundAction | ir.GroundEvent | ir.GroundProcess
 
 
 def cond_vars(cond: ir.Condition) -> set[str]:
-    if isinstance(cond, ir.Atom):
-        return {cond.name}
-    if isinstance(cond, ir.Compare):
-        return set(cond.expr.variables())
-    if isinstance(cond, ir.Not):
-        return cond_vars(cond.item)
-    if isinstance(cond, (ir.And, ir.Or)):
-        return set().union(*(cond_vars(c) for c in cond.items))
-    return set()
+    """Atoms and fluents a condition reads."""
+    return cond_names(cond)
 
 
 def effect_writes(effects: tuple[ir.Effect, ...]) -> set[str]:

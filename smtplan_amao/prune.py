@@ -19,7 +19,7 @@ from dataclasses import replace
 
 from . import ir
 from .read_common import Context
-from .simplify import conj, disj, negate
+from .simplify import cond_names, conj, disj, negate
 
 Op = ir.GroundAction | ir.GroundProcess | ir.GroundEvent
 
@@ -106,10 +106,4 @@ def _mentioned_fluents(ops: list[Op]) -> set[str]:
 
 
 def _condition_fluents(c: ir.Condition) -> set[str]:
-    if isinstance(c, ir.Compare):
-        return set(c.expr.variables())
-    if isinstance(c, ir.Not):
-        return _condition_fluents(c.item)
-    if isinstance(c, (ir.And, ir.Or)):
-        return set().union(*(_condition_fluents(i) for i in c.items))
-    return set()
+    return cond_names(c, atoms=False)

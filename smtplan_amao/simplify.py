@@ -42,3 +42,16 @@ def negate(c: ir.Condition) -> ir.Condition:
     if isinstance(c, ir.Compare):
         return ir.Compare(_NEGATED[c.op], c.expr)
     return ir.Not(c)
+
+
+def cond_names(cond: ir.Condition, atoms: bool = True) -> set[str]:
+    """The fluents a condition compares (and, with ``atoms``, the atoms it reads)."""
+    if isinstance(cond, ir.Atom):
+        return {cond.name} if atoms else set()
+    if isinstance(cond, ir.Compare):
+        return set(cond.expr.variables())
+    if isinstance(cond, ir.Not):
+        return cond_names(cond.item, atoms)
+    if isinstance(cond, (ir.And, ir.Or)):
+        return set().union(*(cond_names(c, atoms) for c in cond.items))
+    return set()
