@@ -22,6 +22,25 @@ from .plan import Plan, PlanStep
 from .validate import ValidationReport, validate
 
 DENOMINATORS = (1000, 10**6, 10**9, 10**12)
+
+
+class NoRationalSchedule(InternalError):
+    """The model's actions work only at irrational instants (e.g. exactly when a link
+    reaches an equality threshold): another model is needed."""
+
+
+def block_pattern(enc: HappeningEncoder, n: int) -> None:
+    """Exclude the current model's choice of actions at bound ``n`` (for that bound only)."""
+    b = enc.b
+    chosen = [
+        var if b.value(var) is True else b.not_(var)
+        for hv in enc.happenings[: n + 1]
+        for slot in hv.slots
+        for _, var in slot
+    ]
+    enc.require(b.implies(enc.end_literal(n), b.not_(b.and_(chosen))))
+
+
 GRID_TIMEOUT = 60.0
 
 
@@ -164,7 +183,7 @@ def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, Validati
             grid = on_grid(enc, n)
             rational = None if grid is None else (grid, n)
         if rational is None:
-            raise InternalError("no rational schedule near the solver's irrational model")
+            raise NoRationalSchedule("no rational schedule near the solver's irrational model")
         plan, _ = rational
     report = validate(task, plan)
     if report.failure is not None and report.failure.kind == "undefined":

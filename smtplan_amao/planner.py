@@ -14,7 +14,7 @@ from typing import Any
 
 from . import ir
 from .backend_registry import make_backend
-from .decode import decode
+from .decode import NoRationalSchedule, block_pattern, decode
 from .deepen import BoundRecord, deepen
 from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
@@ -63,19 +63,24 @@ def plan_task(
     start = time.perf_counter()
     enc = HappeningEncoder(task, config, make_backend(backend, config.solver_preprocess))
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
-    result = deepen(enc, bounds, deadline, emit_dir, on_bound, measure)
-    out.records = result.records
-    out.timings["encode"] = sum(r.encode_s for r in result.records)
-    out.timings["solve"] = sum(r.solve_s for r in result.records)
-    if result.status == "unknown":
-        out.status, out.reason = _unknown_status(enc, deadline)
-        return out
-    if result.status != "sat" or result.bound is None:
-        return out
-    n = result.bound
-    start = time.perf_counter()
-    plan, report = decode(task, enc, n)
-    out.timings["decode+validate"] = time.perf_counter() - start
+    decoded, todo = None, bounds
+    while decoded is None:
+        result = deepen(enc, todo, deadline, emit_dir, on_bound, measure)
+        out.records += result.records
+        out.timings["encode"] = sum(r.encode_s for r in out.records)
+        out.timings["solve"] = sum(r.solve_s for r in out.records)
+        if result.status == "unknown":
+            out.status, out.reason = _unknown_status(enc, deadline)
+            return out
+        if result.status != "sat" or result.bound is None:
+            return out
+        n = result.bound
+        start = time.perf_counter()
+        decoded = _decode_some_model(task, enc, n, deadline)
+        out.timings["decode+validate"] = time.perf_counter() - start
+        # no printable plan at this bound: more happenings may give one
+        todo = range(n + todo.step, todo.stop, todo.step)
+    plan, report = decoded
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
     if optimize:
         start = time.perf_counter()
@@ -86,6 +91,22 @@ def plan_task(
         out.plan, out.report = trim_plan(task, out.plan, out.report, deadline)
         out.timings["trim"] = time.perf_counter() - start
     return out
+
+
+def _decode_some_model(
+    task: ir.Task, enc: HappeningEncoder, n: int, deadline: float | None, tries: int = 4
+) -> tuple[Plan, ValidationReport] | None:
+    """The first model of bound ``n`` that has a rational schedule: a model whose actions
+    work only at irrational instants is excluded and the solver asked again."""
+    for _ in range(tries):
+        try:
+            return decode(task, enc, n)
+        except NoRationalSchedule:
+            block_pattern(enc, n)
+            remaining = None if deadline is None else max(0.001, deadline - time.time())
+            if enc.b.check([enc.end_literal(n)], remaining) != "sat":
+                return None
+    return None
 
 
 def _unknown_status(enc: HappeningEncoder, deadline: float | None) -> tuple[str, str]:

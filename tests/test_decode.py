@@ -55,3 +55,22 @@ def test_layouts_give_every_irrational_instant_a_happening_of_its_own() -> None:
     both = [lay for lay in layouts if len(lay) == 6 and lay[1][0] == idle]
     assert both and [e[0] for e in both[0]] == [act, idle, act, idle, act, act]
     assert [e[2] for e in both[0]][2:5:2] == ["up", "up"]
+
+
+def test_a_model_without_rational_schedule_is_excluded_not_printed(monkeypatch) -> None:
+    import smtplan_amao.planner as planner
+    from smtplan_amao.decode import NoRationalSchedule, decode
+
+    task = load_task(*CART)
+    calls: list[int] = []
+
+    def first_fails(task, enc, n):  # as if the first model's times were pinned irrational
+        calls.append(n)
+        if len(calls) == 1:
+            raise NoRationalSchedule("pinned")
+        return decode(task, enc, n)
+
+    monkeypatch.setattr(planner, "decode", first_fails)
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 5), time_limit=120)
+    assert out.status == "plan" and validate(task, out.plan).valid
+    assert len(calls) >= 2 and out.bound >= calls[0]
