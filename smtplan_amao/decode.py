@@ -22,6 +22,7 @@ from .plan import Plan, PlanStep
 from .validate import ValidationReport, validate
 
 DENOMINATORS = (1000, 10**6, 10**9, 10**12)
+GRID_TIMEOUT = 60.0
 
 
 class NoRationalSchedule(InternalError):
@@ -39,9 +40,6 @@ def block_pattern(enc: HappeningEncoder, n: int) -> None:
         for _, var in slot
     ]
     enc.require(b.implies(enc.end_literal(n), b.not_(b.and_(chosen))))
-
-
-GRID_TIMEOUT = 60.0
 
 
 def read_plan(enc: HappeningEncoder, n: int) -> tuple[Plan, bool]:

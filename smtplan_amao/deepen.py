@@ -74,7 +74,8 @@ def deepen(
     return result
 
 
-def _remaining(deadline: float | None) -> float | None:
+def remaining(deadline: float | None) -> float | None:
+    """Seconds left before ``deadline`` (at least 1 ms), or None without one."""
     return None if deadline is None else max(0.001, deadline - time.time())
 
 
@@ -91,10 +92,10 @@ def check_with_restarts(enc: HappeningEncoder, lit: object, deadline: float | No
     the deadline (restarts cut the heavy tail of the solver's run times)."""
     b, base = enc.b, enc.config.restart_base_s
     if base <= 0 or not getattr(b, "can_reseed", False) or not _restarting(enc):
-        return b.check([lit], _remaining(deadline))
+        return b.check([lit], remaining(deadline))
     budget, seed = base, 0
     while True:
-        left = _remaining(deadline)
+        left = remaining(deadline)
         answer = b.check([lit], budget if left is None else min(budget, left))
         timed_out = answer == "unknown" and any(w in b.reason for w in ("timeout", "canceled"))
         if not timed_out or (left is not None and left <= budget):

@@ -36,7 +36,7 @@ def ground_name(name: str, args: tuple[str, ...]) -> str:
 class Grounder:
     def __init__(self, domain: S.Domain, problem: S.Problem) -> None:
         self.domain, self.problem = domain, problem
-        self.dynamic_preds, self.dynamic_funcs = _changed_names(
+        self.dynamic_preds, self.dynamic_funcs = changed_names(
             domain.operators, tuple(t.effect for t in problem.timed_facts)
         )
         self.objects = {**domain.constants, **problem.objects}
@@ -225,9 +225,10 @@ def _static_conjuncts(pre: S.Formula, dynamic: set[str]) -> list[S.PredRef]:
     return []
 
 
-def _changed_names(
+def changed_names(
     operators: list[S.Operator], timed: tuple[S.EffectItem, ...] = ()
 ) -> tuple[set[str], set[str]]:
+    """Predicates and functions that some effect changes (the rest are static)."""
     preds: set[str] = set()
     funcs: set[str] = set()
 

@@ -27,7 +27,7 @@ def _join(name: str, rest: str) -> str:
 
 def durative_names(task: ir.Task) -> set[str]:
     """Names ``A`` of the durative actions compiled into ``task``."""
-    names = {a.name.strip("()").split(" ")[0] for a in task.actions}
+    names = {_split(a.name)[0] for a in task.actions}
     bases = {n[: -len(START)] for n in names if n.endswith(START)}
     return {b for b in bases if b + END in names}
 

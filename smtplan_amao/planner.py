@@ -15,7 +15,7 @@ from typing import Any
 from . import ir
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, block_pattern, decode
-from .deepen import BoundRecord, deepen
+from .deepen import BoundRecord, deepen, remaining
 from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
 from .errors import ExitCode
@@ -103,8 +103,7 @@ def _decode_some_model(
             return decode(task, enc, n)
         except NoRationalSchedule:
             block_pattern(enc, n)
-            remaining = None if deadline is None else max(0.001, deadline - time.time())
-            if enc.b.check([enc.end_literal(n)], remaining) != "sat":
+            if enc.b.check([enc.end_literal(n)], remaining(deadline)) != "sat":
                 return None
     return None
 
@@ -136,9 +135,8 @@ def minimise_makespan(
     b = enc.b
     end = enc.happenings[n].time
     for _ in range(rounds):
-        remaining = None if deadline is None else max(0.001, deadline - time.time())
         better = b.cmp("<", end, b.num(Fraction(plan.end())))
-        answer = b.check([enc.end_literal(n), better], remaining)
+        answer = b.check([enc.end_literal(n), better], remaining(deadline))
         if answer == "unsat":
             return plan, report, True
         if answer != "sat":

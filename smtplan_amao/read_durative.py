@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from . import syntax as S
+from .ground import changed_names
 from .read_common import (
     Context,
     expect_list,
@@ -54,7 +55,7 @@ class Parts:
 def changing_functions(domain: S.Domain, timed: list[SList]) -> set[str]:
     """Functions that some effect changes: of the operators read so far, and of the
     durative actions still to compile (their effects as written)."""
-    out = _changed_functions(domain.operators)
+    out = changed_names(domain.operators)[1]
     for lst in timed:
         out |= _assigned(lst)
     return out
@@ -115,7 +116,7 @@ def _store_changing_bounds(domain: S.Domain, name: str, params: tuple[S.Param, .
     fresh fluent gets its value there, and the end and the flows read that fluent."""
     kept = []
     for op, bound in parts.durations:
-        if _heads(bound) & changing:
+        if _words(bound) & changing:  # a 0-ary function may be written bare
             label = {"=": "duration", "<=": "max-duration", ">=": "min-duration"}[op]
             fn = fresh_name(f"{name}@{label}", set(domain.functions) | set(domain.predicates))
             domain.functions[fn] = S.Signature(fn, params, lst.pos)
@@ -262,27 +263,6 @@ def _words(node: SExpr) -> set[str]:
     if isinstance(node, SAtom):
         return {node.text}
     return {w for item in node.items for w in _words(item)}
-
-
-def _heads(node: SExpr) -> set[str]:
-    if isinstance(node, SAtom):
-        return {node.text}  # a 0-ary function may be written bare
-    return {w for item in node.items for w in _heads(item)}
-
-
-def _changed_functions(operators: list[S.Operator]) -> set[str]:
-    out: set[str] = set()
-
-    def visit(items: tuple[S.EffectItem, ...]) -> None:
-        for e in items:
-            if isinstance(e, (S.Assignment, S.ContinuousEffect)):
-                out.add(e.fluent.name)
-            elif isinstance(e, (S.When, S.ForallEffect)):
-                visit(e.effects)
-
-    for op in operators:
-        visit(op.effects)
-    return out
 
 
 def _assigned(node: SExpr) -> set[str]:
