@@ -196,7 +196,7 @@ def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, Validati
         raise InternalError(
             "the planner produced a plan the validator rejects:\n" + report.describe()
         )
-    return tidy_times(task, plan, report)
+    return tidy_times(task, plan, report, enc.config.separation)
 
 
 def _decimal(t: Fraction, places: int = 12) -> bool:
@@ -204,11 +204,12 @@ def _decimal(t: Fraction, places: int = 12) -> bool:
 
 
 def tidy_times(
-    task: ir.Task, plan: Plan, report: ValidationReport
+    task: ir.Task, plan: Plan, report: ValidationReport, gap: Fraction = Fraction(0)
 ) -> tuple[Plan, ValidationReport]:
     """Short decimal times in place of a model's long ones (nonlinear solving picks
     dyadic sample points such as 10.900000000000002131628...), when the validator
-    accepts the rounded plan; otherwise the plan as it is."""
+    accepts the rounded plan and its steps stay ``gap`` apart; otherwise the plan as
+    it is."""
     times = [s.time for s in plan.steps] + [plan.end()]
     if all(_decimal(t) for t in times):
         return plan, report
@@ -219,6 +220,8 @@ def tidy_times(
             ]
             end = _round_time(plan.end(), den, mode)
             candidate = Plan(steps=steps, end_time=max([end, *(s.time for s in steps)]))
+            if not candidate.separated(gap):
+                continue
             verdict = validate(task, candidate)
             if verdict.valid:
                 return candidate, verdict

@@ -40,6 +40,9 @@ class HappeningVars:
     end: Term | None = None  # the assumption literal "this is the last happening"
     busy: Term | None = None  # an action, a flow-triggered event or a process switch here
     full: Term | None = None  # the last action slot is used
+    acting: Term | None = None  # some action slot is used
+    last_acting_time: Term | None = None  # time of the latest happening <= this with actions
+    acted: Term | None = None  # some happening <= this has actions
 
 
 class HappeningEncoder:
@@ -116,7 +119,24 @@ class HappeningEncoder:
             hv = HappeningVars(time, self.zero.interval(i - 1, prev, time))
         self.happenings.append(hv)
         self._encode_happening(i, hv)
+        self._separate(i, hv)
         return i
+
+    def _separate(self, i: int, hv: HappeningVars) -> None:
+        """With ``min_separation`` s > 0, two happenings with actions are at least s apart
+        (PDDL 2.1 and VAL want mutex actions an epsilon apart); happenings of events only
+        are not constrained, as they are not in the plan."""
+        b, gap = self.b, self.config.separation
+        if gap == 0 or hv.acting is None:
+            return
+        if i == 0:
+            hv.last_acting_time, hv.acted = hv.time, hv.acting
+            return
+        prev = self.happenings[i - 1]
+        far = b.cmp(">=", b.add([hv.time, b.mul([b.num(-1), prev.last_acting_time])]), b.num(gap))
+        self.require(b.implies(b.and_([hv.acting, prev.acted]), far))
+        hv.last_acting_time = b.ite(hv.acting, hv.time, prev.last_acting_time)
+        hv.acted = b.or_([hv.acting, prev.acted])
 
     def _no_idle(self, i: int, prev: HappeningVars, time: Term) -> None:
         """Symmetry breaking: a happening that is not the last one does something, and a
@@ -143,9 +163,11 @@ class HappeningEncoder:
             ]
         motion = Motion(self.field, hv.acts, self.derivs, depth)  # the outgoing interval's
         previous_used: Term | None = None
+        useds: list[Term] = []
         for k in range(self.config.actions_per_happening):
             state, used = self._slot(i, k, state, hv)
             signals.append(used)
+            useds.append(used)
             hv.full = used
             if self.config.slot_symmetry and previous_used is not None:
                 self.require(b.implies(used, previous_used))
@@ -157,6 +179,7 @@ class HappeningEncoder:
                 state = self._cascade(i, f"c{k + 1}", state, settled, self.after_action, hv)
         hv.state_out = state
         hv.busy = b.or_(signals)
+        hv.acting = b.or_(useds)
         self._define_acts(hv.acts, state, motion)
 
     def _acts_before(self, i: int, hv: HappeningVars) -> dict[str, Term]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import tomllib
 from dataclasses import dataclass, fields
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +38,12 @@ class EncodingConfig:
     trim_plan: bool = True  # post-pass: drop the steps the validator shows unneeded
     restarts: str = "nonlinear"  # "off", "nonlinear" (motion not linear in time), "always"
     restart_base_s: float = 2.0  # a check timed out after this restarts (new seed), 2x longer
+    min_separation: float | str = 0  # least time between two happenings with actions
+
+    @property
+    def separation(self) -> Fraction:
+        """``min_separation`` as an exact number (TOML floats are read by their text)."""
+        return Fraction(str(self.min_separation))
 
     def __post_init__(self) -> None:
         if self.actions_per_happening < 1:
@@ -46,6 +53,20 @@ class EncodingConfig:
         if self.restarts not in ("off", "nonlinear", "always"):
             raise InputError(
                 "unknown restarts mode", expected="off, nonlinear or always", found=self.restarts
+            )
+        try:
+            separation = self.separation
+        except (ValueError, ZeroDivisionError):
+            raise InputError(
+                "min_separation is not a number", found=str(self.min_separation)
+            ) from None
+        if separation < 0:
+            raise InputError("min_separation must not be negative", found=str(separation))
+        if separation > 0 and self.actions_per_happening != 1:
+            raise InputError(
+                "min_separation separates actions, so it needs one action per happening",
+                expected="actions_per_happening = 1",
+                found=f"actions_per_happening = {self.actions_per_happening}",
             )
         if self.zero_crossing not in ("guarded", "all"):
             raise InputError(

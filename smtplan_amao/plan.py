@@ -17,6 +17,7 @@ has one, else ``p/q``), so a printed plan reads back to the same plan.
 
 from __future__ import annotations
 
+import itertools
 import json
 import re
 from collections.abc import Iterable, Sequence
@@ -59,6 +60,11 @@ class Plan:
         for step in sorted(self.steps, key=lambda s: s.time):
             groups.setdefault(step.time, []).append(step)
         return list(groups.items())
+
+    def separated(self, gap: Fraction) -> bool:
+        """Every two steps at least ``gap`` apart (trivially true for ``gap`` 0)."""
+        times = sorted(s.time for s in self.steps)
+        return gap == 0 or all(b - a >= gap for a, b in itertools.pairwise(times))
 
 
 def canonical_action(text: str) -> str:

@@ -4,6 +4,7 @@ interval), and the planner prints validated plans in that form."""
 
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -120,3 +121,43 @@ def test_val_agrees_on_the_known_plans(problem: str, plan: str) -> None:
         pytest.skip(f"VAL not available: {exc}")
     ours = validate(load_task(*paths), steps).valid
     assert verdict.verdict == ("valid" if ours else "invalid"), verdict.output
+
+
+def test_separated_preset_keeps_dependent_steps_apart() -> None:
+    """The default lets the drain start at the instant the tap's end gives ``filled``
+    (our happenings apply in order); ``separated`` keeps every two steps 0.01 apart, as
+    PDDL 2.1's epsilon separation of mutex happenings wants (VAL's default tolerance)."""
+    from smtplan_amao.encoding_config import get_preset
+
+    task = _task("tap", "tap-drain")
+    config = get_preset("separated")
+    assert config.separation == Fraction(1, 100)
+    out = plan_task(task, config, bounds=range(0, 8))
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    assert out.plan.separated(Fraction(1, 100))
+    times = sorted(s.time for s in out.plan.steps)
+    assert len(set(times)) == len(times)
+    assert validate(task, fold(out.plan)).valid
+
+
+def test_separated_plans_are_valid_for_val(tmp_path: Path) -> None:
+    from smtplan_amao.encoding_config import get_preset
+    from smtplan_amao.val import ValUnavailable, validate_with_val
+
+    paths = (DUR / "tap-domain.pddl", DUR / "tap-drain-problem.pddl")
+    out = plan_task(load_task(*paths), get_preset("separated"), bounds=range(0, 8))
+    assert out.status == "plan"
+    try:
+        verdict = validate_with_val(*paths, fold(out.plan))
+    except ValUnavailable as exc:
+        pytest.skip(f"VAL not available: {exc}")
+    assert verdict.verdict == "valid", verdict.output
+
+
+def test_min_separation_needs_one_action_per_happening() -> None:
+    with pytest.raises(InputError, match="one action per happening"):
+        EncodingConfig(min_separation="0.01")
+    with pytest.raises(InputError, match="not a number"):
+        EncodingConfig(actions_per_happening=1, min_separation="soon")
+    with pytest.raises(InputError, match="negative"):
+        EncodingConfig(actions_per_happening=1, min_separation=-1)
