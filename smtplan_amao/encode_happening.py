@@ -13,7 +13,6 @@ assumption literal ``end_n``. See ``encodings/README.md`` for the switches.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 from . import ir
@@ -21,28 +20,13 @@ from .backend_registry import Backend
 from .encode_cone import cond_vars, cone_of_influence, effect_writes, reads
 from .encode_effects import apply_guarded
 from .encode_flows import act_symbol, check_polynomial, vector_field
+from .encode_order import HappeningVars, order_after, separate
 from .encode_terms import Conditions, Motion, SymState, smt_name
 from .encode_zero import ZeroCrossing
 from .encoding_config import EncodingConfig
 from .evaluate import compares_in
 
 Term = Any
-
-
-@dataclass
-class HappeningVars:
-    time: Term
-    state_in: SymState
-    state_out: SymState | None = None
-    acts: dict[str, Term] = field(default_factory=dict)
-    slots: list[list[tuple[str, Term]]] = field(default_factory=list)  # (action, do-var)
-    fired: list[tuple[str, Term]] = field(default_factory=list)  # (event, fire-var)
-    end: Term | None = None  # the assumption literal "this is the last happening"
-    busy: Term | None = None  # an action, a flow-triggered event or a process switch here
-    full: Term | None = None  # the last action slot is used
-    acting: Term | None = None  # some action slot is used
-    last_acting_time: Term | None = None  # time of the latest happening <= this with actions
-    acted: Term | None = None  # some happening <= this has actions
 
 
 class HappeningEncoder:
@@ -113,40 +97,15 @@ class HappeningEncoder:
         else:
             prev = self.happenings[i - 1]
             time = self.b.real(smt_name("t", i))
-            op = "<=" if self.config.shared_time_points else "<"
-            self.require(self.b.cmp(op, prev.time, time))
-            self._no_idle(i, prev, time)
-            hv = HappeningVars(time, self.zero.interval(i - 1, prev, time))
+            for term in order_after(self.config, self.b, prev, time):
+                self.require(term)
+            hv = HappeningVars(time, self.zero.interval(i - 1, prev, time), i)
         self.happenings.append(hv)
         self._encode_happening(i, hv)
-        self._separate(i, hv)
+        prev = self.happenings[i - 1] if i > 0 else None
+        for term in separate(self.config, self.b, prev, hv):
+            self.require(term)
         return i
-
-    def _separate(self, i: int, hv: HappeningVars) -> None:
-        """With ``min_separation`` s > 0, two happenings with actions are at least s apart
-        (PDDL 2.1 and VAL want mutex actions an epsilon apart); happenings of events only
-        are not constrained, as they are not in the plan."""
-        b, gap = self.b, self.config.separation
-        if gap == 0 or hv.acting is None:
-            return
-        if i == 0:
-            hv.last_acting_time, hv.acted = hv.time, hv.acting
-            return
-        prev = self.happenings[i - 1]
-        far = b.cmp(">=", b.add([hv.time, b.mul([b.num(-1), prev.last_acting_time])]), b.num(gap))
-        self.require(b.implies(b.and_([hv.acting, prev.acted]), far))
-        hv.last_acting_time = b.ite(hv.acting, hv.time, prev.last_acting_time)
-        hv.acted = b.or_([hv.acting, prev.acted])
-
-    def _no_idle(self, i: int, prev: HappeningVars, time: Term) -> None:
-        """Symmetry breaking: a happening that is not the last one does something, and a
-        happening shares its time point with the previous one only if that one is full."""
-        if not self.config.slot_symmetry:
-            return
-        if i >= 2 and prev.busy is not None:
-            self.require(prev.busy)
-        if self.config.shared_time_points and prev.full is not None:
-            self.require(self.b.implies(self.b.cmp("=", time, prev.time), prev.full))
 
     def _encode_happening(self, i: int, hv: HappeningVars) -> None:
         b, procs = self.b, self.task.processes

@@ -24,7 +24,8 @@ from .evaluate import compares_in
 from .poly import Poly
 
 if TYPE_CHECKING:
-    from .encode_happening import HappeningEncoder, HappeningVars
+    from .encode_happening import HappeningEncoder
+    from .encode_order import HappeningVars
 
 Term = Any
 Literal = tuple[str, bool]  # (atom, polarity)
