@@ -102,6 +102,7 @@ def outcome_json(out: Outcome) -> dict[str, Any]:
     data["seconds"] = {k: round(v, 6) for k, v in out.timings.items()}
     if out.reason:
         data["reason"] = out.reason
+    data["rejected_models"] = len(out.rejected)
     return data
 
 
@@ -170,6 +171,8 @@ def _report(out: Outcome, opts: dict[str, Any]) -> None:
     if opts["verbose"]:
         for name, seconds in out.timings.items():
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
+        if out.rejected:  # models the validator rejected, excluded before this answer
+            click.echo(f"rejected models: {len(out.rejected)}", err=True)
     text = None
     if out.plan is not None:
         text = write_val(fold(out.plan))  # durative actions as (A args) [d]

@@ -30,6 +30,11 @@ class NoRationalSchedule(InternalError):
     reaches an equality threshold): another model is needed."""
 
 
+class RejectedModel(InternalError):
+    """The validator rejects the plan of a model: one of the encoding's documented
+    approximations (``encodings/README.md``) met a case where it differs."""
+
+
 def block_pattern(enc: HappeningEncoder, n: int) -> None:
     """Exclude the current model's choice of actions at bound ``n`` (for that bound only)."""
     b = enc.b
@@ -193,7 +198,7 @@ def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, Validati
             hint="give it a value in :init",
         )
     if not report.valid:
-        raise InternalError(
+        raise RejectedModel(
             "the planner produced a plan the validator rejects:\n" + report.describe()
         )
     return tidy_times(task, plan, report, enc.config.separation)

@@ -61,8 +61,12 @@ def reads(op: Operator) -> set[str]:
 
 
 def relevant_vars(task: ir.Task) -> set[str]:
+    """What the goal reads, closed under "an operator that writes a kept variable reads
+    these"; also every atom that both an event and a process's Boolean effect write: the
+    validator simulates the whole task, and such a pair can livelock (a flag that a
+    process sets again after an event cleared it) even where nothing reaches the goal."""
     ops: list[Operator] = [*task.actions, *task.events, *task.processes]
-    relevant = cond_vars(task.goal)
+    relevant = cond_vars(task.goal) | _fought_over(task)
     changed = True
     while changed:
         changed = False
@@ -71,6 +75,12 @@ def relevant_vars(task: ir.Task) -> set[str]:
                 relevant |= reads(op)
                 changed = True
     return relevant
+
+
+def _fought_over(task: ir.Task) -> set[str]:
+    by_events = set().union(*(effect_writes(e.effects) for e in task.events))
+    by_processes = set().union(*(effect_writes(p.effects) for p in task.processes))
+    return by_events & by_processes
 
 
 def _strip(effects: tuple[ir.Effect, ...], keep: set[str]) -> tuple[ir.Effect, ...]:

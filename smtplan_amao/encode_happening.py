@@ -43,6 +43,7 @@ class HappeningEncoder:
         self.readers = self._readers()
         writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))
         self.event_writes = set().union(*(effect_writes(e.effects) for e in self.task.events))
+        self.process_writes = set().union(*(effect_writes(p.effects) for p in self.task.processes))
         # after an action: readers of what actions write, and every event whose right
         # limit depends on the motion (an action may start or stop processes)
         moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
@@ -243,10 +244,9 @@ class HappeningEncoder:
         hv: HappeningVars,
     ) -> SymState:
         b = self.b
-        state = self._process_effects(i, tag, state, motion)
-        for proc in self.task.processes:
-            for var in sorted(effect_writes(proc.effects)):
-                candidates = _unique([*candidates, *self.readers.get(var, [])])
+        state = self._process_effects(f"h{i}.{tag}.p", state, motion)
+        proc_readers = [e for v in sorted(self.process_writes) for e in self.readers.get(v, [])]
+        candidates = _unique([*candidates, *proc_readers])
         for level in range(self.config.cascade_depth):
             if not candidates:
                 return state
@@ -259,24 +259,49 @@ class HappeningEncoder:
             new = apply_guarded(self.conds, guarded, state, self.fresh(f"h{i}.{tag}.{level}"), side)
             for term in side:
                 self.require(term)
+            # the validator settles the activities again and applies the Boolean effects
+            # of the active processes before each level: an event whose effect a process
+            # undoes is a livelock
+            written = set().union(*(effect_writes(ev.effects) for ev in candidates))
+            motion = self._resettle_effectful(f"set.{i}.{tag}.{level}", new, motion, written)
+            new = self._process_effects(f"h{i}.{tag}.p{level}", new, motion)
             for ev, var in fires:  # livelock: still enabled right after firing
                 self.require(
                     b.implies(var, b.not_(self.conds.enabled(ev.precondition, new, motion)))
                 )
-            written = set().union(*(effect_writes(ev.effects) for ev in candidates))
-            candidates = _unique([e for v in sorted(written) for e in self.readers.get(v, [])])
+            readers = [e for v in sorted(written) for e in self.readers.get(v, [])]
+            candidates = _unique([*readers, *proc_readers] if readers else [])
             state = new
         for ev in candidates:  # the fixpoint is reached within the depth
             self.require(b.not_(self.conds.enabled(ev.precondition, state, motion)))
         return state
 
-    def _process_effects(self, i: int, tag: str, state: SymState, motion: Motion) -> SymState:
+    def _resettle_effectful(
+        self, prefix: str, state: SymState, motion: Motion, written: set[str]
+    ) -> Motion:
+        """``motion`` with fresh activities, defined at ``state``, for the processes with
+        Boolean effects whose precondition reads what the last cascade level may have
+        written (e.g. gravity setting its flag again at 0 after a wrap to 0)."""
+        procs = [
+            p for p in self.task.processes if p.effects and cond_vars(p.precondition) & written
+        ]
+        if not procs:
+            return motion
+        acts = dict(motion.acts)
+        for proc in procs:
+            acts[act_symbol(proc)] = self.b.boolean(smt_name(prefix, proc.name))
+        settled = Motion(self.field, acts, self.derivs, self.config.max_taylor_degree)
+        self._define_acts(acts, state, settled, procs)
+        return settled
+
+    def _process_effects(self, prefix: str, state: SymState, motion: Motion) -> SymState:
+        """The Boolean effects of the active processes (the paper's Original flags)."""
         procs = [p for p in self.task.processes if p.effects]
         if not procs:
             return state
         guarded = [(motion.acts[act_symbol(p)], p.effects) for p in procs]
         side: list[Term] = []
-        new = apply_guarded(self.conds, guarded, state, self.fresh(f"h{i}.{tag}.p"), side)
+        new = apply_guarded(self.conds, guarded, state, self.fresh(prefix), side)
         for term in side:
             self.require(term)
         return new

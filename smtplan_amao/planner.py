@@ -14,7 +14,7 @@ from typing import Any
 
 from . import ir
 from .backend_registry import make_backend
-from .decode import NoRationalSchedule, block_pattern, decode
+from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode
 from .deepen import BoundRecord, deepen, remaining
 from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
@@ -42,6 +42,7 @@ class Outcome:
     timings: dict[str, float] = field(default_factory=dict)
     optimal: bool | None = None  # with --optimize: proven optimal at the bound
     reason: str = ""
+    rejected: list[str] = field(default_factory=list)  # models the validator rejected
 
     @property
     def exit_code(self) -> int:
@@ -73,10 +74,14 @@ def plan_task(
             out.status, out.reason = _unknown_status(enc, deadline)
             return out
         if result.status != "sat" or result.bound is None:
+            if out.rejected:  # not "no plan": the encoding met one of its approximations
+                raise RejectedModel(
+                    f"{len(out.rejected)} model(s) rejected; the last:\n" + out.rejected[-1]
+                )
             return out
         n = result.bound
         start = time.perf_counter()
-        decoded = _decode_some_model(task, enc, n, deadline)
+        decoded = _decode_some_model(task, enc, n, deadline, out.rejected)
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
         todo = range(n + todo.step, todo.stop, todo.step)
@@ -94,14 +99,22 @@ def plan_task(
 
 
 def _decode_some_model(
-    task: ir.Task, enc: HappeningEncoder, n: int, deadline: float | None, tries: int = 4
+    task: ir.Task,
+    enc: HappeningEncoder,
+    n: int,
+    deadline: float | None,
+    rejected: list[str],
+    tries: int = 4,
 ) -> tuple[Plan, ValidationReport] | None:
-    """The first model of bound ``n`` that has a rational schedule: a model whose actions
-    work only at irrational instants is excluded and the solver asked again."""
+    """The first model of bound ``n`` that gives a validated plan: a model whose actions
+    work only at irrational instants, or whose plan the validator rejects (an encoding
+    approximation, recorded in ``rejected``), is excluded and the solver asked again."""
     for _ in range(tries):
         try:
             return decode(task, enc, n)
-        except NoRationalSchedule:
+        except (NoRationalSchedule, RejectedModel) as exc:
+            if isinstance(exc, RejectedModel):
+                rejected.append(str(exc))
             block_pattern(enc, n)
             if enc.b.check([enc.end_literal(n)], remaining(deadline)) != "sat":
                 return None

@@ -12,6 +12,8 @@ from smtplan_amao.deepen import deepen
 from smtplan_amao.encode_happening import HappeningEncoder
 from smtplan_amao.encoding_config import EncodingConfig
 from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import parse_plan
+from smtplan_amao.validate import validate
 
 FIX = Path(__file__).parent / "fixtures" / "validator"
 
@@ -48,6 +50,15 @@ def test_livelock_is_never_planned() -> None:
     # The only way to reach (on) enables an event that stays enabled: no valid plan.
     _, _, result = solve("livelock", "livelock")
     assert result.status == "unsat"
+
+
+def test_an_event_a_process_undoes_is_a_livelock() -> None:
+    # The pump sets (flag) again after (clear) fired: the validator's livelock. Before
+    # the encoder re-applied process effects after every level, it planned this.
+    task, _, result = solve("flag-fight", "flag-fight")
+    assert result.status == "unsat"
+    plan = parse_plan("0: (start)\n; end 2\n")
+    assert validate(task, plan).failure.kind == "livelock"
 
 
 def test_irrational_event_time_gives_rational_plan() -> None:

@@ -1,0 +1,47 @@
+"""The planner loop: a model whose plan the validator rejects is excluded and the solver
+asked again; rejections are counted, and a search that ends with nothing but rejected
+models is an internal error, not a claim that no plan exists."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from smtplan_amao import planner
+from smtplan_amao.decode import RejectedModel
+from smtplan_amao.encoding_config import EncodingConfig
+from smtplan_amao.pipeline import load_task
+
+FIX = Path(__file__).parent / "fixtures" / "validator"
+
+
+def _tank():
+    return load_task(FIX / "tank-domain.pddl", FIX / "tank-problem.pddl")
+
+
+def test_a_rejected_model_is_excluded_and_the_next_one_validated(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    real, calls = planner.decode, []
+
+    def reject_first(task, enc, n):
+        calls.append(n)
+        if len(calls) == 1:
+            raise RejectedModel("the planner produced a plan the validator rejects: test")
+        return real(task, enc, n)
+
+    monkeypatch.setattr(planner, "decode", reject_first)
+    out = planner.plan_task(_tank(), EncodingConfig(), bounds=range(0, 6))
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    assert len(out.rejected) == 1 and "test" in out.rejected[0]
+    assert len(calls) >= 2
+
+
+def test_only_rejected_models_is_an_internal_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    def reject(task, enc, n):
+        raise RejectedModel("the planner produced a plan the validator rejects: always")
+
+    monkeypatch.setattr(planner, "decode", reject)
+    with pytest.raises(RejectedModel, match="rejected; the last"):
+        planner.plan_task(_tank(), EncodingConfig(), bounds=range(0, 4))
