@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import json
 import resource
+import signal
 import sys
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -20,7 +22,7 @@ import click
 from .backend_registry import BACKENDS
 from .deepen import BoundRecord
 from .encoding_config import get_preset, presets
-from .errors import InputError
+from .errors import InputError, OutOfTime
 from .pipeline import load_task, timed
 from .plan import format_time, plan_to_json, write_val
 from .plan_durative import fold
@@ -65,6 +67,27 @@ def _memory_guard() -> Iterator[None]:
         if "memory" in str(exc).lower():
             raise MemoryError(str(exc)) from exc
         raise
+
+
+@contextmanager
+def _time_guard(limit: float | None, grace: float = 1.0) -> Iterator[None]:
+    """``--time-limit`` as a hard limit: the solver's checks watch the deadline, but a
+    pure-Python phase (decoding, validating exact algebraic numbers) may not, so an
+    alarm ends the run with the out-of-time exit ``grace`` seconds after it."""
+    if limit is None or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def expire(signum: int, frame: Any) -> None:
+        raise OutOfTime(f"out of time (the {limit:g} s limit passed outside the solver)")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, limit + grace)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def _progress(verbose: bool) -> Any:
@@ -150,7 +173,7 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
     print_warnings(warnings)
     verbose = opts["verbose"]
     _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
-    with timed(timings, "plan"), _memory_guard():
+    with timed(timings, "plan"), _memory_guard(), _time_guard(opts["time_limit"]):
         out = plan_task(
             task,
             config,

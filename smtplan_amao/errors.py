@@ -76,3 +76,10 @@ class UnsupportedFeature(InputError):
 
 class InternalError(SmtplanError):
     exit_code = ExitCode.INTERNAL_ERROR
+
+
+class OutOfTime(SmtplanError):
+    """The time limit passed in a phase that does not watch it itself (e.g. validating a
+    plan with irrational instants); reported as the out-of-time exit."""
+
+    exit_code = ExitCode.OUT_OF_TIME

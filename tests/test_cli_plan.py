@@ -91,6 +91,26 @@ def test_out_of_time(capsys: pytest.CaptureFixture[str]) -> None:
     assert out == "" and "out of time" in err
 
 
+def test_time_limit_holds_outside_the_solver(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A phase that does not watch the deadline (here a validator that never returns)
+    still ends with the out-of-time exit shortly after the limit."""
+    import time
+
+    from smtplan_amao import decode
+
+    def never(*args, **kwargs):
+        while True:
+            time.sleep(0.01)
+
+    monkeypatch.setattr(decode, "validate", never)
+    start = time.monotonic()
+    code, out, err = run([*TANK, "--time-limit", "0.3"], capsys)
+    assert code == ExitCode.OUT_OF_TIME and out == ""
+    assert "outside the solver" in err and time.monotonic() - start < 10
+
+
 def test_input_errors(capsys: pytest.CaptureFixture[str]) -> None:
     assert run([*TANK, "--encoding", "no-such-preset"], capsys)[0] == ExitCode.INPUT_ERROR
     assert run([TANK[0], "missing.pddl"], capsys)[0] == ExitCode.INPUT_ERROR

@@ -133,8 +133,7 @@ BAD_DOMAINS = [
         "expected (* #t e), (* e #t) or #t",
     ),
     (
-        "(:durative-action m :parameters (?l - link) :duration (= ?duration 1) "
-        ":condition (p ?l))",
+        "(:durative-action m :parameters (?l - link) :duration (= ?duration 1) :condition (p ?l))",
         "expected a timed condition",
         "7:84",
         "expected (at start c), (at end c) or (over all c)",
