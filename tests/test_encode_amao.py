@@ -58,3 +58,38 @@ def test_three_links(formulation: str, gravity: str, name: str) -> None:
 @pytest.mark.parametrize(("formulation", "gravity", "name"), MORE)
 def test_four_links(formulation: str, gravity: str, name: str) -> None:
     check(formulation, gravity, name)
+
+
+def _suite(keep) -> list[tuple[str, str, str]]:
+    """(domain, problem, witness) of the committed suite's rows that ``keep`` accepts."""
+    import csv
+
+    with (ROOT / "instances" / "manifest.csv").open(newline="") as handle:
+        rows = [r for r in csv.DictReader(handle) if keep(r)]
+    return [(r["domain"], r["problem"], r["witness"]) for r in rows]
+
+
+def check_suite(domain: str, problem: str, witness: str, time_limit: float) -> None:
+    """The planner's plan validates, at a bound no larger than the witness needs."""
+    task = load_task(ROOT / domain, ROOT / "instances" / problem)
+    limit = witness_bound(task, read_plan(ROOT / "instances" / witness), 2)
+    out = plan_task(task, EncodingConfig(), bounds=range(0, limit + 1), time_limit=time_limit)
+    assert out.status == "plan", (out.status, out.reason)
+    assert out.bound is not None and out.bound <= limit
+    assert validate(task, out.plan).valid
+
+
+LINEAR_SMALL = _suite(lambda r: int(r["links"]) <= 5 and r["gravity"] != "mcua")
+MCUA_SMALL = _suite(lambda r: int(r["links"]) <= 5 and r["gravity"] == "mcua")
+LARGER = _suite(lambda r: int(r["links"]) > 5)
+
+
+@pytest.mark.parametrize(("domain", "problem", "witness"), LINEAR_SMALL)
+def test_suite_nog_and_mcu_up_to_five_links(domain: str, problem: str, witness: str) -> None:
+    check_suite(domain, problem, witness, time_limit=120)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("domain", "problem", "witness"), MCUA_SMALL + LARGER)
+def test_suite_the_rest(domain: str, problem: str, witness: str) -> None:
+    check_suite(domain, problem, witness, time_limit=300)
