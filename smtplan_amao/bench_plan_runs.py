@@ -99,8 +99,10 @@ def run_smtplan(spec: PlannerSpec, problem: Problem, limits: Limits, work: Path)
         spec.config,
         "--format",
         "json",
+        # the wall limit, not the CPU one: the CPU limit (setrlimit) binds, as for every
+        # planner; the planner's own wall deadline would cut it short on a busy machine
         "--time-limit",
-        f"{limits.cpu_s:g}",
+        f"{limits.wall():g}",
         "--memory-limit",
         str(limits.memory_mb),
         "--plan-file",

@@ -254,6 +254,23 @@ def test_smtplan_planner_in_a_study(suite: Path) -> None:
     assert record["bound"] >= 1 and record["bounds"][-1]["result"] == "sat"
 
 
+def test_smtplan_is_stopped_by_the_cpu_limit_not_a_shorter_wall_deadline() -> None:
+    """Our planner gets the study's wall limit as its own deadline, so on a busy machine
+    it is the CPU limit that ends it, as it ends every other planner."""
+    from smtplan_amao.bench_study import Problem
+
+    root = Path(__file__).resolve().parent.parent
+    problem = Problem(
+        "n12-t1",
+        str(root / "instances/problems/modified/mcu-0.5/n12-t1.pddl"),
+        str(root / "domains/mcu-modified.pddl"),
+        {},
+    )
+    record = execute("smtplan:default", problem, Limits(2, 2048, wall_s=60), use_val=False)
+    assert record["status"] == "timeout", record["reason"]
+    assert 1.5 <= record["cpu_s"] < 10
+
+
 @pytest.mark.skipif(shutil.which("java") is None, reason="ENHSP needs Java: no java on PATH")
 @pytest.mark.parametrize("jar", ["enhsp-0.10", "enhsp-0.15"])
 def test_enhsp_in_a_study(suite: Path, jar: str) -> None:
