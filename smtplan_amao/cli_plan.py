@@ -26,6 +26,7 @@ from .errors import InputError, OutOfTime
 from .pipeline import load_task, timed
 from .plan import format_time, plan_to_json, write_val
 from .plan_durative import fold
+from .plan_optimize import AUTO_BUDGET_S, TARGETS
 from .planner import Outcome, plan_task
 
 
@@ -111,6 +112,7 @@ def outcome_json(out: Outcome) -> dict[str, Any]:
         data["plan"] = plan_to_json(out.plan)
     if out.optimal is not None:
         data["optimal_at_bound"] = out.optimal
+        data["objective"] = out.objective
     data["bounds"] = [
         {
             "bound": r.bound,
@@ -152,7 +154,14 @@ def _message(out: Outcome, bound_max: int) -> str:
 @click.option("--plan-file", type=click.Path(dir_okay=False), help="Also write the plan here.")
 @click.option("--format", "fmt", type=click.Choice(["val", "json"]), default="val")
 @click.option("--emit-smt2", type=click.Path(file_okay=False), help="One SMT-LIB2 file per bound.")
-@click.option("--optimize", type=click.Choice(["makespan"]), help="Earliest end at the bound.")
+@click.option(
+    "--optimize",
+    type=click.Choice(TARGETS),
+    default="auto",
+    show_default=True,
+    help="At the bound found: the earliest end (makespan), the problem's :metric, or none; "
+    f"auto: the metric if the problem has one, for at most {AUTO_BUDGET_S:g} s.",
+)
 @click.option("--list-encodings", is_flag=True, help="List the presets and exit.")
 @click.option("-v", "--verbose", is_flag=True, help="Timing of every phase, formula sizes.")
 @click.pass_context
@@ -181,7 +190,7 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
             range(opts["bound_min"], opts["bound_max"] + 1, opts["step"]),
             opts["time_limit"],
             Path(opts["emit_smt2"]) if opts["emit_smt2"] else None,
-            opts["optimize"] == "makespan",
+            opts["optimize"],
             _progress(verbose),
             measure=verbose or opts["fmt"] == "json",
         )
@@ -207,6 +216,6 @@ def _report(out: Outcome, opts: dict[str, Any]) -> None:
         sys.stdout.write(text)
         if out.optimal is not None:
             state = "optimal" if out.optimal else "not proven optimal"
-            click.echo(f"; makespan {format_time(out.plan.end())} ({state} at bound {out.bound})")
+            click.echo(f"; {out.objective} ({state} at bound {out.bound})")
     if out.plan is None:
         click.echo(_message(out, opts["bound_max"]), err=True)

@@ -177,8 +177,11 @@ def on_grid(enc: HappeningEncoder, n: int, den: int = 1000) -> Plan | None:
     return plan if exact else None
 
 
-def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, ValidationReport]:
-    """The validated plan of the current model (raises InternalError if invalid)."""
+def decode(
+    task: ir.Task, enc: HappeningEncoder, n: int, tidy: bool = True
+) -> tuple[Plan, ValidationReport]:
+    """The validated plan of the current model (raises InternalError if invalid); with
+    ``tidy``, long times are shortened where the validator still accepts the plan."""
     plan, exact = read_plan(enc, n)
     if not exact:
         rational = rationalise(enc, n)
@@ -201,7 +204,7 @@ def decode(task: ir.Task, enc: HappeningEncoder, n: int) -> tuple[Plan, Validati
         raise RejectedModel(
             "the planner produced a plan the validator rejects:\n" + report.describe()
         )
-    return tidy_times(task, plan, report, enc.config.separation)
+    return tidy_times(task, plan, report, enc.config.separation) if tidy else (plan, report)
 
 
 def _decimal(t: Fraction, places: int = 12) -> bool:

@@ -60,13 +60,13 @@ def reads(op: Operator) -> set[str]:
     return out
 
 
-def relevant_vars(task: ir.Task) -> set[str]:
+def relevant_vars(task: ir.Task, also: frozenset[str] = frozenset()) -> set[str]:
     """What the goal reads, closed under "an operator that writes a kept variable reads
     these"; also every atom that both an event and a process's Boolean effect write: the
     validator simulates the whole task, and such a pair can livelock (a flag that a
     process sets again after an event cleared it) even where nothing reaches the goal."""
     ops: list[Operator] = [*task.actions, *task.events, *task.processes]
-    relevant = cond_vars(task.goal) | _fought_over(task)
+    relevant = cond_vars(task.goal) | _fought_over(task) | set(also)
     changed = True
     while changed:
         changed = False
@@ -95,9 +95,10 @@ def _strip(effects: tuple[ir.Effect, ...], keep: set[str]) -> tuple[ir.Effect, .
     return tuple(out)
 
 
-def cone_of_influence(task: ir.Task) -> ir.Task:
-    """The task restricted to what can matter to the goal."""
-    keep = relevant_vars(task)
+def cone_of_influence(task: ir.Task, also: frozenset[str] = frozenset()) -> ir.Task:
+    """The task restricted to what can matter to the goal (and to the fluents ``also``,
+    e.g. those of a metric to optimise)."""
+    keep = relevant_vars(task, also)
     actions = tuple(
         replace(a, effects=_strip(a.effects, keep)) for a in task.actions if writes(a) & keep
     )

@@ -30,9 +30,15 @@ Term = Any
 
 
 class HappeningEncoder:
-    def __init__(self, task: ir.Task, config: EncodingConfig, backend: Backend) -> None:
-        self.original = task
-        self.task = cone_of_influence(task) if config.cone_of_influence else task
+    def __init__(
+        self,
+        task: ir.Task,
+        config: EncodingConfig,
+        backend: Backend,
+        also: frozenset[str] = frozenset(),
+    ) -> None:
+        self.original = task  # ``also``: fluents to keep beyond the goal's cone (a metric)
+        self.task = cone_of_influence(task, also) if config.cone_of_influence else task
         self.config, self.b = config, backend
         self.conds = Conditions(backend, dict(task.static_values))
         check_polynomial(self.task.processes)

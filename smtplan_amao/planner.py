@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +19,7 @@ from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
 from .errors import ExitCode
 from .plan import Plan
+from .plan_optimize import deadline_for, describe, improve, metric_fluents, target_of
 from .plan_trim import trim_plan
 from .validate import ValidationReport
 
@@ -42,6 +42,7 @@ class Outcome:
     timings: dict[str, float] = field(default_factory=dict)
     optimal: bool | None = None  # with --optimize: proven optimal at the bound
     reason: str = ""
+    objective: str = ""  # with an optimisation: e.g. "makespan 10/3", "minimize (cost) = 5"
     rejected: list[str] = field(default_factory=list)  # models the validator rejected
 
     @property
@@ -56,13 +57,16 @@ def plan_task(
     bounds: range = range(0, 31),
     time_limit: float | None = None,
     emit_dir: Path | None = None,
-    optimize: bool = False,
+    optimize: bool | str = False,
     on_bound: Any = None,
     measure: bool = False,
 ) -> Outcome:
     deadline = None if time_limit is None else time.time() + time_limit
     start = time.perf_counter()
-    enc = HappeningEncoder(task, config, make_backend(backend, config.solver_preprocess))
+    target = target_of(optimize, task)
+    enc = HappeningEncoder(
+        task, config, make_backend(backend, config.solver_preprocess), metric_fluents(target)
+    )
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
     decoded, todo = None, bounds
     while decoded is None:
@@ -87,9 +91,12 @@ def plan_task(
         todo = range(n + todo.step, todo.stop, todo.step)
     plan, report = decoded
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
-    if optimize:
+    if target is not None:
         start = time.perf_counter()
-        out.plan, out.report, out.optimal = minimise_makespan(task, enc, n, plan, report, deadline)
+        out.plan, out.report, out.optimal = improve(
+            task, enc, n, (plan, report), target, deadline_for(optimize, deadline)
+        )
+        out.objective = describe(target, out.report)
         out.timings["optimize"] = time.perf_counter() - start
     if config.trim_plan:
         start = time.perf_counter()
@@ -130,29 +137,3 @@ def _unknown_status(enc: HappeningEncoder, deadline: float | None) -> tuple[str,
     if "cancel" in reason:
         return "out-of-time", reason
     return "solver-unknown", reason
-
-
-def minimise_makespan(
-    task: ir.Task,
-    enc: HappeningEncoder,
-    n: int,
-    plan: Plan,
-    report: ValidationReport,
-    deadline: float | None,
-    rounds: int = 25,
-) -> tuple[Plan, ValidationReport, bool]:
-    """Ask for a strictly earlier end until unsat (optimal at this bound) or out of rounds.
-
-    Every improved plan is decoded and validated like the first one.
-    """
-    b = enc.b
-    end = enc.happenings[n].time
-    for _ in range(rounds):
-        better = b.cmp("<", end, b.num(Fraction(plan.end())))
-        answer = b.check([enc.end_literal(n), better], remaining(deadline))
-        if answer == "unsat":
-            return plan, report, True
-        if answer != "sat":
-            return plan, report, False
-        plan, report = decode(task, enc, n)
-    return plan, report, False

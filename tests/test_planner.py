@@ -4,6 +4,7 @@ models is an internal error, not a claim that no plan exists."""
 
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -45,3 +46,29 @@ def test_only_rejected_models_is_an_internal_error(monkeypatch: pytest.MonkeyPat
     monkeypatch.setattr(planner, "decode", reject)
     with pytest.raises(RejectedModel, match="rejected; the last"):
         planner.plan_task(_tank(), EncodingConfig(), bounds=range(0, 4))
+
+
+PUMPS = Path(__file__).parent / "fixtures" / "planner"
+
+
+def _pumps():
+    return load_task(PUMPS / "pumps-domain.pddl", PUMPS / "pumps-problem.pddl")
+
+
+def test_the_problems_metric_is_optimised_at_the_bound() -> None:
+    out = planner.plan_task(_pumps(), EncodingConfig(), bounds=range(0, 4), optimize="metric")
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    assert out.report.final_state.values["(cost)"] == 5 and out.optimal is True
+    assert out.objective == "minimize (cost) = 5.000"
+
+
+def test_makespan_is_optimised_exactly() -> None:
+    """Both pumps together end at 10/3; the short-decimal tidying (3.334) must not stop the
+    loop from proving it optimal."""
+    out = planner.plan_task(_pumps(), EncodingConfig(), bounds=range(0, 4), optimize="makespan")
+    assert out.plan.end() == Fraction(10, 3) and out.optimal is True
+
+
+def test_auto_optimises_only_a_problem_with_a_metric() -> None:
+    out = planner.plan_task(_tank(), EncodingConfig(), bounds=range(0, 6), optimize="auto")
+    assert _tank().metric is None and out.optimal is None and out.objective == ""
