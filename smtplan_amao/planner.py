@@ -64,9 +64,12 @@ def plan_task(
     deadline = None if time_limit is None else time.time() + time_limit
     start = time.perf_counter()
     target = target_of(optimize, task)
-    enc = HappeningEncoder(
-        task, config, make_backend(backend, config.solver_preprocess), metric_fluents(target)
-    )
+    # ``auto`` never enlarges the search's formula: a metric outside the goal's cone of
+    # influence is then left alone; ``metric`` keeps its fluents in the encoding
+    also = metric_fluents(target) if optimize != "auto" else frozenset()
+    enc = HappeningEncoder(task, config, make_backend(backend, config.solver_preprocess), also)
+    if target is not None and not metric_fluents(target) <= set(enc.task.fluents):
+        target = None
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
     decoded, todo = None, bounds
     while decoded is None:

@@ -72,3 +72,12 @@ def test_makespan_is_optimised_exactly() -> None:
 def test_auto_optimises_only_a_problem_with_a_metric() -> None:
     out = planner.plan_task(_tank(), EncodingConfig(), bounds=range(0, 6), optimize="auto")
     assert _tank().metric is None and out.optimal is None and out.objective == ""
+
+
+def test_auto_leaves_a_metric_outside_the_cone_alone() -> None:
+    """``auto`` must not make the search's formula larger: the pumps' goal does not read
+    (cost), so ``auto`` does not optimise it; ``metric`` keeps (cost) and does."""
+    auto = planner.plan_task(_pumps(), EncodingConfig(), bounds=range(0, 4), optimize="auto")
+    assert auto.status == "plan" and auto.optimal is None and auto.objective == ""
+    chosen = planner.plan_task(_pumps(), EncodingConfig(), bounds=range(0, 4), optimize="metric")
+    assert chosen.optimal is True
