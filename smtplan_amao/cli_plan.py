@@ -160,7 +160,8 @@ def _message(out: Outcome, bound_max: int) -> str:
     default="auto",
     show_default=True,
     help="At the bound found: the earliest end (makespan), the problem's :metric, or none; "
-    f"auto: the metric if the problem has one, for at most {AUTO_BUDGET_S:g} s.",
+    f"auto: the metric if the problem has one, for half the search's time (1 to "
+    f"{AUTO_BUDGET_S:g} s).",
 )
 @click.option("--list-encodings", is_flag=True, help="List the presets and exit.")
 @click.option("-v", "--verbose", is_flag=True, help="Timing of every phase, formula sizes.")

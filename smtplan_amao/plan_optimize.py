@@ -22,7 +22,8 @@ from .plan import Plan, format_time
 from .validate import ValidationReport
 
 TARGETS = ("none", "makespan", "metric", "auto")
-AUTO_BUDGET_S = 10.0  # ``auto`` optimises the problem's metric for at most this long
+AUTO_BUDGET_S = 10.0  # ``auto`` optimises the problem's metric for at most this long,
+AUTO_SHARE = 0.5  # and for at most this share of the time the search took (at least 1 s)
 
 
 def target_of(choice: str | bool, task: ir.Task) -> ir.Metric | None:
@@ -85,11 +86,13 @@ def describe(metric: ir.Metric, report: ValidationReport) -> str:
     )
 
 
-def deadline_for(choice: str | bool, deadline: float | None) -> float | None:
-    """``auto`` gets a short budget; an explicit choice runs until the time limit."""
+def deadline_for(choice: str | bool, deadline: float | None, spent: float) -> float | None:
+    """``auto`` gets a short budget (a share of the ``spent`` search time, at least 1 s, at
+    most ``AUTO_BUDGET_S``): a plan found in a second is not held up for ten; an explicit
+    choice runs until the time limit."""
     if choice != "auto":
         return deadline
-    budget = time.time() + AUTO_BUDGET_S
+    budget = time.time() + min(AUTO_BUDGET_S, max(1.0, AUTO_SHARE * spent))
     return budget if deadline is None else min(deadline, budget)
 
 

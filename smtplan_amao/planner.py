@@ -61,7 +61,8 @@ def plan_task(
     on_bound: Any = None,
     measure: bool = False,
 ) -> Outcome:
-    deadline = None if time_limit is None else time.time() + time_limit
+    began = time.time()
+    deadline = None if time_limit is None else began + time_limit
     start = time.perf_counter()
     target = target_of(optimize, task)
     # ``auto`` never enlarges the search's formula: a metric outside the goal's cone of
@@ -96,9 +97,8 @@ def plan_task(
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
     if target is not None:
         start = time.perf_counter()
-        out.plan, out.report, out.optimal = improve(
-            task, enc, n, (plan, report), target, deadline_for(optimize, deadline)
-        )
+        until = deadline_for(optimize, deadline, time.time() - began)
+        out.plan, out.report, out.optimal = improve(task, enc, n, (plan, report), target, until)
         out.objective = describe(target, out.report)
         out.timings["optimize"] = time.perf_counter() - start
     if config.trim_plan:
