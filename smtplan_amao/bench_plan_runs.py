@@ -9,6 +9,7 @@ real end time as ``; end T``) for the validators.
 from __future__ import annotations
 
 import json
+import re
 import sys
 from dataclasses import asdict, dataclass, field
 from fractions import Fraction
@@ -107,15 +108,38 @@ def run_smtplan(spec: PlannerSpec, problem: Problem, limits: Limits, work: Path)
         str(limits.memory_mb),
         "--plan-file",
         str(plan_file),
+        "-v",  # the bounds on stderr as they finish: a run the limits end keeps them
     ]
     done = spawn(cmd, limits, work)
     result = RunResult(*_smtplan_claim(done, limits)).measured(done)
     data = _json(done.stdout)
     result.bound = data.get("bound")
-    result.bounds = data.get("bounds", [])
+    result.bounds = data.get("bounds") or bounds_from_log(done.stderr)
     if result.claimed == "solved":
         result.with_plan(read_plan(plan_file))
     return result
+
+
+_BOUND_LINE = re.compile(
+    r"^bound (\d+): ([\w-]+) \(encode ([\d.]+)s, solve ([\d.]+)s"
+    r"(?:, (\d+) variables, (\d+) assertions)?\)",
+    re.M,
+)
+
+
+def bounds_from_log(stderr: str) -> list[dict[str, Any]]:
+    """The per-bound records of ``plan -v`` (what a run ended by a limit still tells)."""
+    return [
+        {
+            "bound": int(m[1]),
+            "result": m[2],
+            "encode_s": float(m[3]),
+            "solve_s": float(m[4]),
+            "variables": int(m[5]) if m[5] else None,
+            "assertions": int(m[6]) if m[6] else None,
+        }
+        for m in _BOUND_LINE.finditer(stderr)
+    ]
 
 
 def _smtplan_claim(done: Finished, limits: Limits) -> tuple[str, str]:

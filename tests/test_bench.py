@@ -266,9 +266,38 @@ def test_smtplan_is_stopped_by_the_cpu_limit_not_a_shorter_wall_deadline() -> No
         str(root / "domains/mcu-modified.pddl"),
         {},
     )
-    record = execute("smtplan:default", problem, Limits(2, 2048, wall_s=60), use_val=False)
+    record = execute("smtplan:default", problem, Limits(3, 2048, wall_s=60), use_val=False)
     assert record["status"] == "timeout", record["reason"]
-    assert 1.5 <= record["cpu_s"] < 10
+    assert 2.5 <= record["cpu_s"] < 10
+    # the bounds finished before the limit ended the run are kept (read from -v)
+    assert record["bounds"] and record["bounds"][0]["bound"] == 0
+
+
+def test_bounds_are_read_from_the_planners_log() -> None:
+    from smtplan_amao.bench_plan_runs import bounds_from_log
+
+    log = (
+        "warning: x\nbound 0: unsat (encode 0.481s, solve 0.014s, 1343 variables, "
+        "2770 assertions)\nbound 1: unknown (encode 0.5s, solve 2.0s)\ntime plan: 3s\n"
+    )
+    assert bounds_from_log(log) == [
+        {
+            "bound": 0,
+            "result": "unsat",
+            "encode_s": 0.481,
+            "solve_s": 0.014,
+            "variables": 1343,
+            "assertions": 2770,
+        },
+        {
+            "bound": 1,
+            "result": "unknown",
+            "encode_s": 0.5,
+            "solve_s": 2.0,
+            "variables": None,
+            "assertions": None,
+        },
+    ]
 
 
 @pytest.mark.skipif(shutil.which("java") is None, reason="ENHSP needs Java: no java on PATH")
