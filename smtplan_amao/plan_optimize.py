@@ -17,6 +17,7 @@ from . import ir
 from .decode import decode, tidy_times
 from .deepen import remaining
 from .encode_happening import HappeningEncoder
+from .errors import SmtplanError
 from .evaluate import value
 from .plan import Plan, format_time
 from .validate import ValidationReport
@@ -60,8 +61,10 @@ def improve(
         if answer != "sat":
             optimal = answer == "unsat"
             break
-        # untidied: a short decimal time may be a little worse than the model's own
-        plan, report = decode(task, enc, n, tidy=False)
+        try:  # untidied: a short decimal time may be a little worse than the model's own
+            plan, report = decode(task, enc, n, tidy=False)
+        except SmtplanError:  # a better model without a validated plan: keep the best one
+            break
     return (*_tidy_if_long(task, plan, report, enc), optimal)
 
 

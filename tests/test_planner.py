@@ -81,3 +81,19 @@ def test_auto_leaves_a_metric_outside_the_cone_alone() -> None:
     assert auto.status == "plan" and auto.optimal is None and auto.objective == ""
     chosen = planner.plan_task(_pumps(), EncodingConfig(), bounds=range(0, 4), optimize="metric")
     assert chosen.optimal is True
+
+
+def test_a_better_model_without_a_valid_plan_keeps_the_best_plan(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Optimising must never lose the validated plan it started from: a better model
+    whose plan is rejected ends the loop, not the run."""
+    from smtplan_amao import plan_optimize
+
+    def reject(*args, **kwargs):
+        raise RejectedModel("the planner produced a plan the validator rejects: better")
+
+    monkeypatch.setattr(plan_optimize, "decode", reject)
+    out = planner.plan_task(_pumps(), EncodingConfig(), bounds=range(0, 4), optimize="makespan")
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    assert out.optimal is False
