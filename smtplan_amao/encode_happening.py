@@ -49,7 +49,11 @@ class HappeningEncoder:
         self.readers = self._readers()
         writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))
         self.event_writes = set().union(*(effect_writes(e.effects) for e in self.task.events))
-        self.process_writes = set().union(*(effect_writes(p.effects) for p in self.task.processes))
+        # processes with Boolean effects (the paper's Original flags), what they write and
+        # the events that read it: the same in every cascade, computed once
+        self.effectful = [p for p in self.task.processes if p.effects]
+        process_writes = set().union(*(effect_writes(p.effects) for p in self.effectful))
+        self.process_readers = [e for v in sorted(process_writes) for e in self.readers.get(v, [])]
         # after an action: readers of what actions write, and every event whose right
         # limit depends on the motion (an action may start or stop processes)
         moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
@@ -251,7 +255,7 @@ class HappeningEncoder:
     ) -> SymState:
         b = self.b
         state = self._process_effects(f"h{i}.{tag}.p", state, motion)
-        proc_readers = [e for v in sorted(self.process_writes) for e in self.readers.get(v, [])]
+        proc_readers = self.process_readers
         candidates = _unique([*candidates, *proc_readers])
         for level in range(self.config.cascade_depth):
             if not candidates:
@@ -288,9 +292,7 @@ class HappeningEncoder:
         """``motion`` with fresh activities, defined at ``state``, for the processes with
         Boolean effects whose precondition reads what the last cascade level may have
         written (e.g. gravity setting its flag again at 0 after a wrap to 0)."""
-        procs = [
-            p for p in self.task.processes if p.effects and cond_vars(p.precondition) & written
-        ]
+        procs = [p for p in self.effectful if cond_vars(p.precondition) & written]
         if not procs:
             return motion
         acts = dict(motion.acts)
@@ -302,10 +304,9 @@ class HappeningEncoder:
 
     def _process_effects(self, prefix: str, state: SymState, motion: Motion) -> SymState:
         """The Boolean effects of the active processes (the paper's Original flags)."""
-        procs = [p for p in self.task.processes if p.effects]
-        if not procs:
+        if not self.effectful:
             return state
-        guarded = [(motion.acts[act_symbol(p)], p.effects) for p in procs]
+        guarded = [(motion.acts[act_symbol(p)], p.effects) for p in self.effectful]
         side: list[Term] = []
         new = apply_guarded(self.conds, guarded, state, self.fresh(prefix), side)
         for term in side:

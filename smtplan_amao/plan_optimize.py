@@ -53,9 +53,9 @@ def improve(
     b = enc.b
     plan, report = found
     objective = _objective(enc, n, metric)
+    op = "<" if metric.direction == "minimize" else ">"
     optimal = False
     for _ in range(rounds):
-        op = "<" if metric.direction == "minimize" else ">"
         better = b.cmp(op, objective, b.num(_as_fraction(_current(report, metric))))
         answer = b.check([enc.end_literal(n), better], remaining(deadline))
         if answer != "sat":
