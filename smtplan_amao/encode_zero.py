@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from . import ir
 from .encode_flows import tau_degree, tau_derivative, trajectory
 from .encode_terms import SymState, poly_term, smt_name
+from .encode_wrap import Wrap, find_wraps, transparent
 from .encoding_config import EncodingConfig
 from .evaluate import compares_in
 from .poly import Poly
@@ -63,6 +64,25 @@ class ZeroCrossing:
                 if cmp.expr.variables() & set(field):
                     self.guards.setdefault(cmp.expr, set()).add(lits)
         self.paths = {p: trajectory(p, field, depth) for p in self.guards}
+        self.wraps = find_wraps(task, field, depth) if config.wrap_in_interval else {}
+        self.blocking = self._blocking(task)
+        self.jumps: dict[int, dict[str, tuple[Term | None, Term | None]]] = {}
+
+    def _blocking(self, task: ir.Task) -> dict[tuple[str, str], set[tuple[Literal, ...]]]:
+        """Per (wrap fluent, direction): the guards of preconditions that would notice it."""
+        out: dict[tuple[str, str], set[tuple[Literal, ...]]] = {}
+        ops = [(p, bool(p.effects)) for p in task.processes] + [(e, True) for e in task.events]
+        for op, exact in ops:
+            for cmp in compares_in(op.precondition):
+                for x in sorted(cmp.expr.variables() & set(self.wraps)):
+                    wrap = self.wraps[x]
+                    for direction, own in (("up", wrap.up), ("down", wrap.down)):
+                        if own is None or op.name == own:
+                            continue
+                        if not transparent(cmp, wrap, direction, exact):
+                            lits = guard_literals(op.precondition)
+                            out.setdefault((x, direction), set()).add(lits)
+        return out
 
     def interval(self, i: int, prev: HappeningVars, time: Term) -> SymState:
         """Flow from ``out_i`` to ``t_{i+1} = time``; returns the state reached there."""
@@ -72,33 +92,105 @@ class ZeroCrossing:
         duration = b.add([time, b.mul([b.num(-1), prev.time])])
         look = enc.conds.lookup(out, duration)
         changed = {}
+        self.jumps[i] = {}
         for f, path in self.traj.items():
             var = b.real(smt_name(f"h{i + 1}.in", f))
-            enc.require(b.cmp("=", var, poly_term(b, path, look, prev.acts)))
+            raw = poly_term(b, path, look, prev.acts)
+            if f in self.wraps:
+                raw = self._wrapped(i, self.wraps[f], out, raw)
+            enc.require(b.cmp("=", var, raw))
             changed[f] = var
         reached = SymState({**out.values, **changed})
         for poly in sorted(self.paths, key=str):
-            self._stable(poly, out, reached, prev, duration)
+            self._stable(poly, out, reached, prev, duration, i)
         return reached
 
+    def _wrapped(self, i: int, wrap: Wrap, out: SymState, raw: Term) -> Term:
+        """The value after at most one wrap inside interval ``i``, with its conditions."""
+        enc, b = self.enc, self.enc.b
+        x, period = out.values[wrap.fluent], b.num(wrap.period)
+        tokens = self._guard(tuple(sorted(wrap.tokens)), out)
+        terms, flags = [raw], []
+        for direction, event in (("up", wrap.up), ("down", wrap.down)):
+            if event is None:
+                flags.append(None)
+                continue
+            flag = b.boolean(smt_name(f"wrap{direction}", i, wrap.fluent))
+            flags.append(flag)
+            sign = -1 if direction == "up" else 1
+            cross, back = (wrap.hi, "<") if direction == "up" else (wrap.lo, ">")
+            beyond = ">" if direction == "up" else "<"
+            after = b.add([raw, b.mul([b.num(sign), period])])
+            blocked = [
+                self._guard(g, out) for g in sorted(self.blocking.get((wrap.fluent, direction), ()))
+            ]
+            enc.require(
+                b.implies(
+                    flag,
+                    b.and_(
+                        [
+                            b.cmp(back, x, b.num(cross)),
+                            b.cmp(beyond, raw, b.num(cross)),
+                            b.not_(b.cmp(beyond, after, b.num(cross))),
+                            tokens,
+                            *[b.not_(g) for g in blocked],
+                        ]
+                    ),
+                )
+            )
+            terms.append(b.ite(flag, b.mul([b.num(sign), period]), b.num(0)))
+        if flags[0] is not None and flags[1] is not None:
+            enc.require(b.not_(b.and_([flags[0], flags[1]])))
+        self.jumps[i][wrap.fluent] = (flags[0], flags[1])
+        return b.add(terms)
+
     def _stable(
-        self, poly: Poly, out: SymState, reached: SymState, prev: HappeningVars, d: Term
+        self,
+        poly: Poly,
+        out: SymState,
+        reached: SymState,
+        prev: HappeningVars,
+        d: Term,
+        i: int,
     ) -> None:
         enc, b = self.enc, self.enc.b
         pairs = [(enc.conds.value(poly, out), enc.conds.value(poly, reached))]
+        jumped = sorted(poly.variables() & set(self.wraps))
+        if jumped:  # linear in one wrap fluent: the sign is kept on both pieces
+            pairs = self._pieces(poly, self.wraps[jumped[0]], out, reached, i)
         path = self.paths[poly]
         for _ in range(1, tau_degree(path)):
             path = tau_derivative(path)
             at0 = poly_term(b, path, enc.conds.lookup(out, b.num(0)), prev.acts)
             at_d = poly_term(b, path, enc.conds.lookup(out, d), prev.acts)
             pairs.append((at0, at_d))
-        zero = b.num(0)
-        checks = []
-        for x, y in pairs:
-            checks.append(b.not_(b.and_([b.cmp(">", x, zero), b.cmp("<", y, zero)])))
-            checks.append(b.not_(b.and_([b.cmp("<", x, zero), b.cmp(">", y, zero)])))
+        checks = [c for x, y, *when in pairs for c in self._no_crossing(x, y, when)]
         guard = b.or_([self._guard(lits, out) for lits in sorted(self.guards[poly])])
         enc.require(b.implies(guard, b.and_(checks)))
+
+    def _no_crossing(self, x: Term, y: Term, when: list[Term]) -> list[Term]:
+        """``x`` and ``y`` are not of strictly opposite signs (if ``when`` holds)."""
+        b, zero = self.enc.b, self.enc.b.num(0)
+        return [
+            b.not_(b.and_([*when, b.cmp(">", x, zero), b.cmp("<", y, zero)])),
+            b.not_(b.and_([*when, b.cmp("<", x, zero), b.cmp(">", y, zero)])),
+        ]
+
+    def _pieces(
+        self, poly: Poly, wrap: Wrap, out: SymState, reached: SymState, i: int
+    ) -> list[tuple[Term, ...]]:
+        """Sign pairs of ``poly`` over interval ``i`` with its possible wrap: the whole
+        interval without a wrap, else from the start to the jump and from it to the end."""
+        b, conds = self.enc.b, self.enc.conds
+        start, end = conds.value(poly, out), conds.value(poly, reached)
+        up, down = self.jumps[i][wrap.fluent]
+        at = {v: b.num(poly.evaluate({wrap.fluent: v})) for v in (wrap.lo, wrap.hi)}
+        flags = [f for f in (up, down) if f is not None]
+        pairs: list[tuple[Term, ...]] = [(start, end, b.not_(b.or_(flags)))]
+        for flag, (first, second) in ((up, (wrap.hi, wrap.lo)), (down, (wrap.lo, wrap.hi))):
+            if flag is not None:
+                pairs += [(start, at[first], flag), (at[second], end, flag)]
+        return pairs
 
     def _guard(self, lits: tuple[Literal, ...], state: SymState) -> Term:
         b = self.enc.b
