@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from smtplan_amao import ir, planner
+from smtplan_amao.decode import RejectedModel
 from smtplan_amao.encode_cone import cone_of_influence
 from smtplan_amao.encode_flows import vector_field
 from smtplan_amao.encode_wrap import Wrap, find_wraps, transparent
@@ -152,13 +153,13 @@ def test_gravity_keeps_a_happening_at_the_wrap_of_a_free_link() -> None:
 def test_without_the_transparency_check_the_validator_disagrees(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """The fixture above does exercise the check: blind to gravity, the encoding claims
-    plans (l1 wrapped inside an interval) that the validator rejects."""
+    """The check matters: blind to gravity's switch at l1's wrap, the encoding claims a
+    plan of two happenings for the pinned fixture, which the validator rejects."""
     from smtplan_amao import encode_zero
 
+    task = load_task(ROOT / "domains/mcu-modified.pddl", FIXTURES / "wrap-mcu-modified-pinned.pddl")
+    honest = planner.plan_task(task, WRAPPING, bounds=range(0, 2))
+    assert honest.status == "no-plan-in-bound" and not honest.rejected
     monkeypatch.setattr(encode_zero, "transparent", lambda *args: True)
-    task = load_task(
-        ROOT / "domains/mcu-modified.pddl", FIXTURES / "wrap-mcu-modified-gravity.pddl"
-    )
-    out = planner.plan_task(task, WRAPPING, bounds=range(0, 4))
-    assert out.rejected and "goal does not hold" in out.rejected[0]
+    with pytest.raises(RejectedModel, match="goal does not hold"):
+        planner.plan_task(task, WRAPPING, bounds=range(0, 2))
