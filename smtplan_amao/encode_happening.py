@@ -17,6 +17,7 @@ from typing import Any
 
 from . import ir
 from .backend_registry import Backend
+from .encode_cascade import cascade, unique
 from .encode_cone import cond_vars, cone_of_influence, effect_writes, reads
 from .encode_effects import apply_guarded
 from .encode_flows import act_symbol, check_polynomial, vector_field
@@ -57,7 +58,7 @@ class HappeningEncoder:
         # after an action: readers of what actions write, and every event whose right
         # limit depends on the motion (an action may start or stop processes)
         moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
-        self.after_action = _unique(
+        self.after_action = unique(
             [e for v in sorted(writes) for e in self.readers.get(v, [])] + moved
         )
         self.derivs: dict = {}
@@ -124,7 +125,7 @@ class HappeningEncoder:
         depth = self.config.max_taylor_degree
         pre = self._acts_before(i, hv)
         before = Motion(self.field, pre, self.derivs, depth)
-        state = self._cascade(i, "c0", hv.state_in, before, list(self.task.events), hv)
+        state = cascade(self, i, "c0", hv.state_in, before, list(self.task.events), hv)
         signals = [v for _, v in hv.fired]
         if i > 0:
             prev = self.happenings[i - 1].acts
@@ -146,11 +147,11 @@ class HappeningEncoder:
             if self.config.cascade_between_actions or last:
                 outgoing = hv.acts if last else None
                 settled = self._settled(f"set.{i}.{k}", state, outgoing)
-                state = self._cascade(i, f"c{k + 1}", state, settled, self.after_action, hv)
+                state = cascade(self, i, f"c{k + 1}", state, settled, self.after_action, hv)
         hv.state_out = state
         hv.busy = b.or_(signals)
         hv.acting = b.or_(useds)
-        self._define_acts(hv.acts, state, motion)
+        self.define_acts(hv.acts, state, motion)
 
     def _acts_before(self, i: int, hv: HappeningVars) -> dict[str, Term]:
         """Activities settled at the state reached by the flow (before events and actions).
@@ -168,7 +169,7 @@ class HappeningEncoder:
                 acts[sym] = self.b.boolean(smt_name("pre", i, proc.name))
                 fresh.append(proc)
         motion = Motion(self.field, acts, self.derivs, self.config.max_taylor_degree)
-        self._define_acts(acts, hv.state_in, motion, fresh)
+        self.define_acts(acts, hv.state_in, motion, fresh)
         return acts
 
     def _settled(self, prefix: str, state: SymState, outgoing: dict[str, Term] | None) -> Motion:
@@ -190,10 +191,10 @@ class HappeningEncoder:
             else:
                 acts[act_symbol(proc)] = self.conds.holds(proc.precondition, state)
         motion = Motion(self.field, acts, self.derivs, self.config.max_taylor_degree)
-        self._define_acts(acts, state, motion, fresh)
+        self.define_acts(acts, state, motion, fresh)
         return motion
 
-    def _define_acts(
+    def define_acts(
         self,
         acts: dict[str, Term],
         state: SymState,
@@ -244,75 +245,6 @@ class HappeningEncoder:
             self.require(term)
         return new, b.or_([v for _, v in dos])
 
-    def _cascade(
-        self,
-        i: int,
-        tag: str,
-        state: SymState,
-        motion: Motion,
-        candidates: list[ir.GroundEvent],
-        hv: HappeningVars,
-    ) -> SymState:
-        b = self.b
-        state = self._process_effects(f"h{i}.{tag}.p", state, motion)
-        proc_readers = self.process_readers
-        candidates = _unique([*candidates, *proc_readers])
-        for level in range(self.config.cascade_depth):
-            if not candidates:
-                return state
-            fires = [(e, b.boolean(smt_name("fire", i, tag, level, e.name))) for e in candidates]
-            for ev, var in fires:
-                self.require(b.iff(var, self.conds.enabled(ev.precondition, state, motion)))
-            hv.fired.extend((ev.name, var) for ev, var in fires)
-            side: list[Term] = []
-            guarded = [(var, ev.effects) for ev, var in fires]
-            new = apply_guarded(self.conds, guarded, state, self.fresh(f"h{i}.{tag}.{level}"), side)
-            for term in side:
-                self.require(term)
-            # the validator settles the activities again and applies the Boolean effects
-            # of the active processes before each level: an event whose effect a process
-            # undoes is a livelock
-            written = set().union(*(effect_writes(ev.effects) for ev in candidates))
-            motion = self._resettle_effectful(f"set.{i}.{tag}.{level}", new, motion, written)
-            new = self._process_effects(f"h{i}.{tag}.p{level}", new, motion)
-            for ev, var in fires:  # livelock: still enabled right after firing
-                self.require(
-                    b.implies(var, b.not_(self.conds.enabled(ev.precondition, new, motion)))
-                )
-            readers = [e for v in sorted(written) for e in self.readers.get(v, [])]
-            candidates = _unique([*readers, *proc_readers] if readers else [])
-            state = new
-        for ev in candidates:  # the fixpoint is reached within the depth
-            self.require(b.not_(self.conds.enabled(ev.precondition, state, motion)))
-        return state
-
-    def _resettle_effectful(
-        self, prefix: str, state: SymState, motion: Motion, written: set[str]
-    ) -> Motion:
-        """``motion`` with fresh activities, defined at ``state``, for the processes with
-        Boolean effects whose precondition reads what the last cascade level may have
-        written (e.g. gravity setting its flag again at 0 after a wrap to 0)."""
-        procs = [p for p in self.effectful if cond_vars(p.precondition) & written]
-        if not procs:
-            return motion
-        acts = dict(motion.acts)
-        for proc in procs:
-            acts[act_symbol(proc)] = self.b.boolean(smt_name(prefix, proc.name))
-        settled = Motion(self.field, acts, self.derivs, self.config.max_taylor_degree)
-        self._define_acts(acts, state, settled, procs)
-        return settled
-
-    def _process_effects(self, prefix: str, state: SymState, motion: Motion) -> SymState:
-        """The Boolean effects of the active processes (the paper's Original flags)."""
-        if not self.effectful:
-            return state
-        guarded = [(motion.acts[act_symbol(p)], p.effects) for p in self.effectful]
-        side: list[Term] = []
-        new = apply_guarded(self.conds, guarded, state, self.fresh(prefix), side)
-        for term in side:
-            self.require(term)
-        return new
-
     # -- goal ---------------------------------------------------------------------
     def end_literal(self, n: int) -> Term:
         """A literal that, assumed, makes happening ``n`` the last one and asks the goal."""
@@ -322,10 +254,3 @@ class HappeningEncoder:
             assert hv.state_out is not None
             self.require(self.b.implies(hv.end, self.conds.holds(self.task.goal, hv.state_out)))
         return hv.end
-
-
-def _unique(events: list[ir.GroundEvent]) -> list[ir.GroundEvent]:
-    seen: dict[str, ir.GroundEvent] = {}
-    for ev in events:
-        seen.setdefault(ev.name, ev)
-    return list(seen.values())

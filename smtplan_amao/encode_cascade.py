@@ -1,0 +1,102 @@
+"""Event cascades of a happening: forced levels of events, livelock and fixpoint checks.
+
+A level fires every candidate event enabled at its state (exactly now or just after,
+under the settled motion), all together; the validator then settles the activities of
+the processes with Boolean effects again and applies those effects, so an event whose
+effect a process undoes is a livelock. See ``encodings/README.md``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from . import ir
+from .encode_cone import cond_vars, effect_writes
+from .encode_effects import apply_guarded
+from .encode_flows import act_symbol
+from .encode_terms import Motion, SymState, smt_name
+
+if TYPE_CHECKING:
+    from .encode_happening import HappeningEncoder
+    from .encode_order import HappeningVars
+
+Term = Any
+
+
+def cascade(
+    enc: HappeningEncoder,
+    i: int,
+    tag: str,
+    state: SymState,
+    motion: Motion,
+    candidates: list[ir.GroundEvent],
+    hv: HappeningVars,
+) -> SymState:
+    b = enc.b
+    state = process_effects(enc, f"h{i}.{tag}.p", state, motion)
+    proc_readers = enc.process_readers
+    candidates = unique([*candidates, *proc_readers])
+    for level in range(enc.config.cascade_depth):
+        if not candidates:
+            return state
+        fires = [(e, b.boolean(smt_name("fire", i, tag, level, e.name))) for e in candidates]
+        for ev, var in fires:
+            enc.require(b.iff(var, enc.conds.enabled(ev.precondition, state, motion)))
+        hv.fired.extend((ev.name, var) for ev, var in fires)
+        side: list[Term] = []
+        guarded = [(var, ev.effects) for ev, var in fires]
+        new = apply_guarded(enc.conds, guarded, state, enc.fresh(f"h{i}.{tag}.{level}"), side)
+        for term in side:
+            enc.require(term)
+        # the validator settles the activities again and applies the Boolean effects
+        # of the active processes before each level: an event whose effect a process
+        # undoes is a livelock
+        written = set().union(*(effect_writes(ev.effects) for ev in candidates))
+        motion = resettle_effectful(enc, f"set.{i}.{tag}.{level}", new, motion, written)
+        new = process_effects(enc, f"h{i}.{tag}.p{level}", new, motion)
+        for ev, var in fires:  # livelock: still enabled right after firing
+            enc.require(b.implies(var, b.not_(enc.conds.enabled(ev.precondition, new, motion))))
+        readers = [e for v in sorted(written) for e in enc.readers.get(v, [])]
+        candidates = unique([*readers, *proc_readers] if readers else [])
+        state = new
+    for ev in candidates:  # the fixpoint is reached within the depth
+        enc.require(b.not_(enc.conds.enabled(ev.precondition, state, motion)))
+    return state
+
+
+def resettle_effectful(
+    enc: HappeningEncoder, prefix: str, state: SymState, motion: Motion, written: set[str]
+) -> Motion:
+    """``motion`` with fresh activities, defined at ``state``, for the processes with
+    Boolean effects whose precondition reads what the last cascade level may have
+    written (e.g. gravity setting its flag again at 0 after a wrap to 0)."""
+    procs = [p for p in enc.effectful if cond_vars(p.precondition) & written]
+    if not procs:
+        return motion
+    acts = dict(motion.acts)
+    for proc in procs:
+        acts[act_symbol(proc)] = enc.b.boolean(smt_name(prefix, proc.name))
+    settled = Motion(enc.field, acts, enc.derivs, enc.config.max_taylor_degree)
+    enc.define_acts(acts, state, settled, procs)
+    return settled
+
+
+def process_effects(
+    enc: HappeningEncoder, prefix: str, state: SymState, motion: Motion
+) -> SymState:
+    """The Boolean effects of the active processes (the paper's Original flags)."""
+    if not enc.effectful:
+        return state
+    guarded = [(motion.acts[act_symbol(p)], p.effects) for p in enc.effectful]
+    side: list[Term] = []
+    new = apply_guarded(enc.conds, guarded, state, enc.fresh(prefix), side)
+    for term in side:
+        enc.require(term)
+    return new
+
+
+def unique(events: list[ir.GroundEvent]) -> list[ir.GroundEvent]:
+    seen: dict[str, ir.GroundEvent] = {}
+    for ev in events:
+        seen.setdefault(ev.name, ev)
+    return list(seen.values())
