@@ -21,13 +21,14 @@ import click
 
 from .backend_registry import BACKENDS
 from .deepen import BoundRecord
-from .encoding_config import get_preset, presets
+from .encoding_config import EncodingConfig, get_preset, presets
 from .errors import InputError, OutOfTime
 from .pipeline import load_task, timed
 from .plan import format_time, plan_to_json, write_val
 from .plan_durative import fold
 from .plan_optimize import AUTO_BUDGET_S, TARGETS
 from .planner import Outcome, plan_task
+from .portfolio import check_size, plan_portfolio
 
 
 def _limit_memory(megabytes: int | None) -> None:
@@ -91,12 +92,14 @@ def _time_guard(limit: float | None, grace: float = 1.0) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def _progress(verbose: bool) -> Any:
+def _progress(verbose: bool, member: str = "") -> Any:
+    tag = f"[{member}] " if member else ""  # which member of a portfolio
+
     def show(r: BoundRecord) -> None:
         if verbose:
             size = f", {r.variables} variables, {r.assertions} assertions" if r.variables else ""
             click.echo(
-                f"bound {r.bound}: {r.result} (encode {r.encode_s:.3f}s, "
+                f"{tag}bound {r.bound}: {r.result} (encode {r.encode_s:.3f}s, "
                 f"solve {r.solve_s:.3f}s{size})",
                 err=True,
             )
@@ -144,7 +147,12 @@ def _message(out: Outcome, bound_max: int) -> str:
 @click.command("plan")
 @click.argument("domain", type=click.Path(dir_okay=False))
 @click.argument("problem", type=click.Path(dir_okay=False))
-@click.option("--encoding", default="default", show_default=True, help="Preset in encodings/.")
+@click.option(
+    "--encoding",
+    default="default",
+    show_default=True,
+    help="Preset in encodings/; A,B: a portfolio, one process per preset, first plan wins.",
+)
 @click.option("--backend", type=click.Choice(sorted(BACKENDS)), default="z3", show_default=True)
 @click.option("--bound-min", type=click.IntRange(0), default=0, show_default=True)
 @click.option("--bound-max", type=click.IntRange(0), default=30, show_default=True)
@@ -176,31 +184,43 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
         return
     if opts["bound_min"] > opts["bound_max"]:
         raise InputError("--bound-min is larger than --bound-max")
-    config = get_preset(opts["encoding"])
+    configs = [get_preset(name.strip()) for name in opts["encoding"].split(",")]
+    if len(configs) > 1:
+        check_size(configs)
     warnings: list = []
     timings: dict[str, float] = {}
     task = load_task(domain, problem, warnings, timings)
     print_warnings(warnings)
     verbose = opts["verbose"]
     _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
-    with timed(timings, "plan"), _memory_guard(), _time_guard(opts["time_limit"]):
-        out = plan_task(
+    many = len(configs) > 1
+
+    def run(config: EncodingConfig) -> Outcome:
+        emit = Path(opts["emit_smt2"]) if opts["emit_smt2"] else None
+        if emit and many:  # one folder per member
+            emit = emit / config.name
+        return plan_task(
             task,
             config,
             opts["backend"],
             range(opts["bound_min"], opts["bound_max"] + 1, opts["step"]),
             opts["time_limit"],
-            Path(opts["emit_smt2"]) if opts["emit_smt2"] else None,
+            emit,
             opts["optimize"],
-            _progress(verbose),
+            _progress(verbose, config.name if many else ""),
             measure=verbose or opts["fmt"] == "json",
         )
+
+    with timed(timings, "plan"), _memory_guard(), _time_guard(opts["time_limit"]):
+        name, out = plan_portfolio(configs, run) if many else (configs[0].name, run(configs[0]))
     out.timings = {**timings, **out.timings}
-    _report(out, opts)
+    _report(out, opts, name if many else None)
     ctx.exit(out.exit_code)
 
 
-def _report(out: Outcome, opts: dict[str, Any]) -> None:
+def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
+    if opts["verbose"] and winner:
+        click.echo(f"portfolio: {winner} answered", err=True)
     if opts["verbose"]:
         for name, seconds in out.timings.items():
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
@@ -212,7 +232,10 @@ def _report(out: Outcome, opts: dict[str, Any]) -> None:
         if opts["plan_file"]:
             Path(opts["plan_file"]).write_text(text)
     if opts["fmt"] == "json":
-        click.echo(json.dumps(outcome_json(out), indent=2))
+        data = outcome_json(out)
+        if winner:
+            data["encoding"] = winner
+        click.echo(json.dumps(data, indent=2))
     elif text is not None:
         sys.stdout.write(text)
         if out.optimal is not None:

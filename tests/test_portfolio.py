@@ -1,0 +1,95 @@
+"""The portfolio (``--encoding A,B``): one process per preset, the first plan wins, and
+every other ending keeps its documented exit code."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from smtplan_amao import portfolio
+from smtplan_amao.cli import main
+from smtplan_amao.encoding_config import EncodingConfig, get_preset
+from smtplan_amao.errors import ExitCode, InputError
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import read_plan
+from smtplan_amao.planner import Outcome
+from smtplan_amao.validate import validate
+
+ROOT = Path(__file__).resolve().parent.parent
+DOMAIN = str(ROOT / "domains/nog-modified.pddl")
+PROBLEM = str(Path(__file__).parent / "fixtures/planner/wrap-nog-modified-up.pddl")
+PAIR = "default,wrap-in-interval"
+
+
+def test_the_portfolio_prints_a_plan_the_validator_accepts(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    plan_file = tmp_path / "p.plan"
+    args = ["plan", DOMAIN, PROBLEM, "--encoding", PAIR, "--format", "json"]
+    code = main([*args, "--plan-file", str(plan_file)])
+    data = json.loads(capsys.readouterr().out)
+    assert code == ExitCode.OK and data["status"] == "plan"
+    assert data["encoding"] in PAIR.split(",")
+    task = load_task(DOMAIN, PROBLEM)
+    assert validate(task, read_plan(plan_file)).valid
+
+
+def test_more_presets_than_cores_is_an_input_error(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    assert main(["plan", DOMAIN, PROBLEM, "--encoding", PAIR]) == ExitCode.INPUT_ERROR
+    assert "at most one per core" in capsys.readouterr().err
+
+
+def _configs() -> list[EncodingConfig]:
+    return [get_preset("default"), get_preset("wrap-in-interval")]
+
+
+@pytest.fixture
+def two_cores(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+
+
+@pytest.mark.usefixtures("two_cores")
+def test_the_first_plan_wins_and_the_slow_member_is_stopped() -> None:
+    def run(config: EncodingConfig) -> Outcome:
+        if config.name == "default":
+            import time
+
+            time.sleep(60)  # killed long before this ends
+        return Outcome("plan", bound=1)
+
+    name, out = portfolio.plan_portfolio(_configs(), run)
+    assert (name, out.status) == ("wrap-in-interval", "plan")
+
+
+@pytest.mark.usefixtures("two_cores")
+def test_without_a_plan_the_most_telling_answer_decides() -> None:
+    def run(config: EncodingConfig) -> Outcome:
+        return Outcome("out-of-time" if config.name == "default" else "no-plan-in-bound")
+
+    assert portfolio.plan_portfolio(_configs(), run)[1].status == "no-plan-in-bound"
+
+
+@pytest.mark.usefixtures("two_cores")
+def test_a_member_error_keeps_its_exit_code() -> None:
+    def run(config: EncodingConfig) -> Outcome:
+        raise InputError("bad input", found="x")
+
+    with pytest.raises(portfolio.MemberFailed, match="bad input") as info:
+        portfolio.plan_portfolio(_configs(), run)
+    assert info.value.exit_code == ExitCode.INPUT_ERROR
+
+
+@pytest.mark.usefixtures("two_cores")
+def test_a_member_that_dies_is_an_internal_error() -> None:
+    def run(config: EncodingConfig) -> Outcome:
+        os._exit(3)
+
+    with pytest.raises(portfolio.MemberFailed, match="died") as info:
+        portfolio.plan_portfolio(_configs(), run)
+    assert info.value.exit_code == ExitCode.INTERNAL_ERROR
