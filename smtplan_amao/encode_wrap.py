@@ -1,13 +1,15 @@
 """Wraps inside an interval: a fluent kept in ``[lo, hi]`` by events, without happenings.
 
 A *wrap fluent* ``x`` is one that only wrap events write: an event whose precondition is
-a conjunction of one strict comparison ``x > hi`` (upward) or ``x < lo`` (downward) and
-positive *token* atoms, and whose effects are ``(assign x lo)`` (resp. ``hi``) and the
-deletion of its tokens. A token is restored at once by *reset* events (precondition
-``(not token)``, effect ``token``) and read or written by nothing else, so a wrap leaves
-the state as it found it except for ``x -= hi - lo``: the AMAO angles at 0/360, in both
-formulations. ``x`` must move linearly and no rate may read it; every other comparison
-that reads ``x`` reads nothing else and is linear.
+a conjunction of one comparison ``x > hi`` or ``x >= hi`` (upward; ``x < lo``, ``x <= lo``
+downward) and *token* literals, and whose effects are ``(assign x lo)`` or ``(decrease x
+hi-lo)`` (resp. ``hi``, ``increase``) and flipping the token literals. The tokens are
+restored at once by *reset* events (precondition: the flipped literals; effect: restore
+them) and read or written by nothing else, so a wrap leaves the state as it found it
+except for ``x -= hi - lo``: the AMAO angles at 0/360 in both formulations, and the
+paper's own domains at 0/359 with a two-atom token per link. ``x`` must move linearly
+and no rate may read it; every other comparison that reads ``x`` reads nothing else and
+is linear.
 
 With the switch ``wrap_in_interval``, interval ``i`` may carry one wrap of ``x`` in each
 direction's Boolean ``wrapup.i.x`` / ``wrapdown.i.x`` (pure linear real arithmetic, no
@@ -103,21 +105,33 @@ def _parse_event(ev: ir.GroundEvent, x: str) -> _WrapEvent | None:
         return None
     cmp = cmps[0]
     root = _root(cmp.expr, x)
-    if root is None or cmp.op not in ("<", ">"):
+    if root is None or cmp.op not in ("<", "<=", ">", ">="):
         return None
     slope = cmp.expr.linear_coefficients()[x]
-    direction = "up" if (cmp.op == ">") == (slope > 0) else "down"
+    direction = "up" if (cmp.op in (">", ">=")) == (slope > 0) else "down"
     assigns = [e for e in ev.effects if isinstance(e, ir.NumericEffect)]
     flips = frozenset((e.atom, not e.value) for e in ev.effects if isinstance(e, ir.BoolEffect))
     if len(assigns) != 1 or len(ev.effects) != 1 + len(flips) or flips != tokens:
         return None
     eff = assigns[0]
-    if eff.fluent != x or eff.op != "assign" or not eff.expr.is_constant():
+    if eff.fluent != x or not eff.expr.is_constant():
         return None
-    value = eff.expr.constant_value()
-    if (direction == "up") != (value < root):
+    value = _value_after(eff.op, eff.expr.constant_value(), root, direction)
+    if value is None or (direction == "up") != (value < root):
         return None
     return _WrapEvent(direction, root, value, tokens, cmp.expr)
+
+
+def _value_after(op: str, amount: Fraction, root: Fraction, direction: str) -> Fraction | None:
+    """The value a wrap leaves at the crossing instant (where ``x`` equals ``root``):
+    ``(assign x v)``, or ``(decrease x p)`` upward, ``(increase x p)`` downward."""
+    if op == "assign":
+        return amount
+    if (op, direction) == ("decrease", "up"):
+        return root - amount
+    if (op, direction) == ("increase", "down"):
+        return root + amount
+    return None
 
 
 def _literals(items: list[ir.Condition]) -> frozenset[tuple[str, bool]] | None:

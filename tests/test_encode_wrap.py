@@ -4,6 +4,7 @@ is checked by the validator."""
 
 from __future__ import annotations
 
+import tempfile
 from fractions import Fraction
 from pathlib import Path
 
@@ -60,9 +61,11 @@ def _counter_task(extra_effect: str = "", token_reader: str = "") -> ir.Task:
      (:event wrap :parameters () :precondition (and (ready) (> (x) 10))
       :effect (and (assign (x) 0) (not (ready)) {extra_effect}))
      (:event reset :parameters () :precondition (not (ready)) :effect (ready)))"""
-    problem = "(define (problem p) (:domain dial) (:init (ready) (= (x) 5)) (:goal (> (x) 1)))"
-    import tempfile
+    return _load(domain)
 
+
+def _load(domain: str, goal: str = "(> (x) 1)") -> ir.Task:
+    problem = f"(define (problem p) (:domain dial) (:init (ready) (= (x) 5)) (:goal {goal}))"
     with tempfile.TemporaryDirectory() as tmp:
         (Path(tmp) / "d.pddl").write_text(domain)
         (Path(tmp) / "p.pddl").write_text(problem)
@@ -163,3 +166,24 @@ def test_without_the_transparency_check_the_validator_disagrees(
     monkeypatch.setattr(encode_zero, "transparent", lambda *args: True)
     with pytest.raises(RejectedModel, match="goal does not hold"):
         planner.plan_task(task, WRAPPING, bounds=range(0, 2))
+
+
+@pytest.mark.parametrize(
+    ("trigger", "effect"),
+    [("(>= (x) 10)", "(assign (x) 0)"), ("(> (x) 10)", "(decrease (x) 10)")],
+    ids=["non-strict", "decrease"],
+)
+def test_other_shapes_of_a_wrap_qualify(trigger: str, effect: str) -> None:
+    domain = f"""
+    (define (domain dial) (:requirements :fluents :time)
+     (:predicates (on)) (:functions (x))
+     (:action go :parameters () :precondition (not (on)) :effect (on))
+     (:process turn :parameters () :precondition (on) :effect (increase (x) (* #t 1)))
+     (:event wrap :parameters () :precondition {trigger} :effect {effect}))"""
+    task = _load(domain, "(and (>= (x) 1) (<= (x) 2))")
+    wraps = find_wraps(task, vector_field(task.processes), 6)
+    assert wraps["(x)"] == Wrap("(x)", Fraction(0), Fraction(10), "(wrap)", None, frozenset())
+    plain = planner.plan_task(task, EncodingConfig(), bounds=range(0, 4))
+    wrapping = planner.plan_task(task, WRAPPING, bounds=range(0, 4))
+    assert (plain.bound, wrapping.bound) == (2, 1)  # go at 0; the wrap at 5 inside
+    assert all(out.report and out.report.valid for out in (plain, wrapping))
