@@ -39,7 +39,7 @@ class EncodingConfig:
     restarts: str = "nonlinear"  # "off", "nonlinear" (motion not linear in time), "always"
     restart_base_s: float = 2.0  # a check timed out after this restarts (new seed), 2x longer
     min_separation: float | str = 0  # least time between two happenings with actions
-    wrap_in_interval: bool = False  # an interval may carry one wrap of a wrap fluent
+    wrap_in_interval: bool = True  # an interval may carry one wrap of each wrap fluent
 
     @property
     def separation(self) -> Fraction:

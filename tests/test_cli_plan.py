@@ -47,8 +47,8 @@ def test_json_output(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run([*ANGLE, "--format", "json"], capsys)
     data = json.loads(out)
     assert code == ExitCode.OK
-    assert data["status"] == "plan" and data["bound"] == 2
-    assert [b["result"] for b in data["bounds"]] == ["unsat", "unsat", "sat"]
+    assert data["status"] == "plan" and data["bound"] == 1  # the wrap inside the interval
+    assert [b["result"] for b in data["bounds"]] == ["unsat", "sat"]
     assert all(b["variables"] > 0 and b["assertions"] > 0 for b in data["bounds"])
     assert data["makespan"] == data["plan"]["end_time"]
 
@@ -71,14 +71,14 @@ def test_emit_smt2_is_deterministic(tmp_path: Path, capsys: pytest.CaptureFixtur
     for target in (first, second):
         assert run([*ANGLE, "--emit-smt2", str(target)], capsys)[0] == ExitCode.OK
     names = sorted(p.name for p in first.iterdir())
-    assert names == ["bound-000.smt2", "bound-001.smt2", "bound-002.smt2"]
+    assert names == ["bound-000.smt2", "bound-001.smt2"]  # the wrap inside the interval
     for name in names:
         assert (first / name).read_text() == (second / name).read_text()
         assert "(check-sat)" in (first / name).read_text()
 
 
 def test_no_plan_in_bound(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, err = run([*ANGLE, "--bound-max", "1"], capsys)
+    code, out, err = run([*ANGLE, "--encoding", "no-wrap", "--bound-max", "1"], capsys)
     assert code == ExitCode.NO_PLAN_IN_BOUND
     assert out == "" and "no plan with at most 1 happenings" in err
 

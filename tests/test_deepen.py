@@ -15,6 +15,7 @@ from smtplan_amao.pipeline import load_task
 from smtplan_amao.planner import plan_task
 
 FIX = Path(__file__).parent / "fixtures" / "validator"
+NO_WRAP = EncodingConfig(wrap_in_interval=False)  # every wrap is a happening
 PROBLEMS = [("tank", "tank"), ("angle", "angle"), ("fall", "fall"), ("cascade", "cascade")]
 
 
@@ -34,7 +35,7 @@ def test_backends_and_incrementality_agree(domain: str, problem: str) -> None:
 
 def test_step_skips_bounds() -> None:
     task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
-    enc = HappeningEncoder(task, EncodingConfig(), make_backend("z3"))
+    enc = HappeningEncoder(task, NO_WRAP, make_backend("z3"))  # a plan from bound 2 on
     result = deepen(enc, range(1, 10, 3), None)
     assert [r.bound for r in result.records] == [1, 4]
     assert result.status == "sat" and result.bound == 4
@@ -58,7 +59,7 @@ def test_unknown_preset_key_is_an_input_error(tmp_path: Path) -> None:
 
 def test_empty_deepening_range_is_no_plan() -> None:
     task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
-    out = plan_task(task, EncodingConfig(), bounds=range(0, 2))
+    out = plan_task(task, NO_WRAP, bounds=range(0, 2))  # its wrap needs a happening
     assert out.status == "no-plan-in-bound" and out.plan is None
 
 

@@ -20,7 +20,7 @@ FIX = Path(__file__).parent / "fixtures" / "validator"
 # (domain, problem, minimal bound with the default preset)
 CASES = [
     ("tank", "tank", 1),
-    ("angle", "angle", 2),
+    ("angle", "angle", 1),  # the wrap inside the interval (2 with no-wrap)
     ("cascade", "cascade", 0),
     ("fall", "fall", 1),
     ("fall", "fall-irrational", 1),

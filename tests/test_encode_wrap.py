@@ -22,6 +22,7 @@ from smtplan_amao.poly import Poly
 ROOT = Path(__file__).resolve().parent.parent
 FIXTURES = Path(__file__).parent / "fixtures" / "planner"
 WRAPPING = EncodingConfig(wrap_in_interval=True)
+PLAIN = EncodingConfig(wrap_in_interval=False)
 
 
 def _wraps(domain: str, problem: Path) -> dict[str, Wrap]:
@@ -133,7 +134,7 @@ def _best(problem: str, config: EncodingConfig) -> planner.Outcome:
 def test_a_wrap_inside_the_interval_gives_the_short_way_round(problem: str) -> None:
     """At bound 1 (start, stop) the default must turn the long way (330 degrees, no
     wrap); carrying the wrap inside the interval turns 20 degrees through 0/360."""
-    plain, wrapping = _best(problem, EncodingConfig()), _best(problem, WRAPPING)
+    plain, wrapping = _best(problem, PLAIN), _best(problem, WRAPPING)
     for out in (plain, wrapping):
         assert out.status == "plan" and out.bound == 1 and out.report and out.report.valid
         assert out.optimal is True and not out.rejected
@@ -183,7 +184,7 @@ def test_other_shapes_of_a_wrap_qualify(trigger: str, effect: str) -> None:
     task = _load(domain, "(and (>= (x) 1) (<= (x) 2))")
     wraps = find_wraps(task, vector_field(task.processes), 6)
     assert wraps["(x)"] == Wrap("(x)", Fraction(0), Fraction(10), "(wrap)", None, frozenset())
-    plain = planner.plan_task(task, EncodingConfig(), bounds=range(0, 4))
+    plain = planner.plan_task(task, PLAIN, bounds=range(0, 4))
     wrapping = planner.plan_task(task, WRAPPING, bounds=range(0, 4))
     assert (plain.bound, wrapping.bound) == (2, 1)  # go at 0; the wrap at 5 inside
     assert all(out.report and out.report.valid for out in (plain, wrapping))
