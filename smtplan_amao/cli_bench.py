@@ -100,10 +100,10 @@ def make_study(suite: str, planner_names: list[str], opts: dict[str, Any]) -> St
     )
 
 
-def _pair(text: str) -> tuple[str, str]:
+def _pair(text: str, option: str = "--where") -> tuple[str, str]:
     key, sep, value = text.partition("=")
     if not sep:
-        raise InputError(f"--where {text!r}: expected KEY=VALUE")
+        raise InputError(f"{option} {text!r}: expected KEY=VALUE")
     return key, value
 
 
@@ -196,14 +196,27 @@ def bench(suite: str, planner_names: tuple[str, ...], report_dir: str | None, **
     metavar="KEY=VALUE[,VALUE...]",
     help="Only runs whose problem parameter KEY is one of the VALUEs (repeatable).",
 )
+@click.option(
+    "--rename",
+    multiple=True,
+    metavar="OLD=NEW",
+    help="Report planner OLD as NEW (repeatable): one planner's runs from studies that "
+    "named it differently, e.g. a preset renamed between them.",
+)
 def report(
-    results: tuple[str, ...], out: str | None, title: str | None, all_runs: bool, where: tuple
+    results: tuple[str, ...],
+    out: str | None,
+    title: str | None,
+    all_runs: bool,
+    where: tuple,
+    rename: tuple,
 ) -> None:
     """Markdown tables, coverage, PAR10, plan quality, plot and Wilcoxon test of RESULTS."""
     first = Path(results[0])
     folder = Path(out) if out else first.with_name(first.stem + "-report")
     wanted = {k: v.split(",") for k, v in (_pair(w) for w in where)}
-    _write_report([Path(r) for r in results], folder, title, not all_runs, wanted)
+    names = dict(_pair(r, "--rename") for r in rename)
+    _write_report([Path(r) for r in results], folder, title, not all_runs, wanted, names)
 
 
 def _write_report(
@@ -212,11 +225,14 @@ def _write_report(
     title: str | None,
     common: bool = False,
     where: dict[str, list[str]] | None = None,
+    rename: dict[str, str] | None = None,
 ) -> None:
     from .bench_report import common_problems, write_report
 
     paths = results if isinstance(results, list) else [results]
     records = [r for p in paths for r in read_records(p)]
+    for r in records:
+        r["planner"] = (rename or {}).get(r["planner"], r["planner"])
     for key, values in (where or {}).items():
         records = [r for r in records if str((r.get("params") or {}).get(key, "")) in values]
     if not records:

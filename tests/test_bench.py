@@ -333,3 +333,37 @@ def test_where_accepts_alternatives(suite: Path) -> None:
     both = load_suite(suite, {"task": "1,2"})
     assert one and {str(p.params["task"]) for p in both} == {"1", "2"}
     assert len(both) > len(one) and all(p in both for p in one)
+
+
+def test_report_renames_a_planner_across_studies(tmp_path: Path) -> None:
+    """One planner named differently in two studies (a preset renamed between them) is
+    reported as one with --rename; without it the studies share no problem."""
+    from smtplan_amao.cli import main
+
+    def run(planner: str, task: int) -> str:
+        params = {"formulation": "modified", "gravity": "nog", "links": 3, "task": task}
+        record = {
+            "key": f"{planner}{task}",
+            "planner": planner,
+            "problem": f"p{task}",
+            "params": params,
+            "status": "solved",
+            "claimed": "solved",
+            "cpu_s": 1.0,
+            "limits": {"cpu_s": 60},
+            "plan_length": 2,
+            "makespan": "1.000",
+            "makespan_float": 1.0,
+        }
+        return json.dumps(record) + "\n"
+
+    first, second, peer = tmp_path / "a.jsonl", tmp_path / "b.jsonl", tmp_path / "c.jsonl"
+    first.write_text(run("smtplan:old", 1))
+    second.write_text(run("smtplan:new", 2))
+    peer.write_text(run("enhsp-0.10:default", 1) + run("enhsp-0.10:default", 2))
+    files = [str(first), str(second), str(peer)]
+    assert main(["report", *files, "--out", str(tmp_path / "r0")]) == 30
+    out = tmp_path / "r"
+    assert main(["report", *files, "--rename", "smtplan:old=smtplan:new", "--out", str(out)]) == 0
+    text = (out / "report.md").read_text()
+    assert "| `smtplan:new` | 2 |" in text and "smtplan:old" not in text
