@@ -5,7 +5,8 @@ wrap, the default is lighter where they do not), so on a machine with a core per
 the portfolio answers as fast as the better of them. Every member validates its own plan
 before it reports; the others are then stopped. Without a plan, the member whose answer
 says most decides (no plan within the bound, then the solver giving up, out of time, out
-of memory). CPU time is the sum over the members: a CPU-limited study counts all of it.
+of memory). CPU time is the sum over the members: a CPU-limited study counts all of it,
+but a per-process CPU limit (``RLIMIT_CPU``, inherited) binds each member on its own.
 """
 
 from __future__ import annotations
