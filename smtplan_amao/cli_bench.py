@@ -231,8 +231,9 @@ def _write_report(
 
     paths = results if isinstance(results, list) else [results]
     records = [r for p in paths for r in read_records(p)]
-    for r in records:
-        r["planner"] = (rename or {}).get(r["planner"], r["planner"])
+    if rename:
+        for r in records:
+            r["planner"] = rename.get(r["planner"], r["planner"])
     for key, values in (where or {}).items():
         records = [r for r in records if str((r.get("params") or {}).get(key, "")) in values]
     if not records:

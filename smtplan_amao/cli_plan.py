@@ -28,7 +28,7 @@ from .plan import format_time, plan_to_json, write_val
 from .plan_durative import fold
 from .plan_optimize import AUTO_BUDGET_S, TARGETS
 from .planner import Outcome, plan_task
-from .portfolio import check_size, plan_portfolio
+from .portfolio import plan_portfolio
 
 
 def _limit_memory(megabytes: int | None) -> None:
@@ -185,15 +185,13 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
     if opts["bound_min"] > opts["bound_max"]:
         raise InputError("--bound-min is larger than --bound-max")
     configs = [get_preset(name.strip()) for name in opts["encoding"].split(",")]
-    if len(configs) > 1:
-        check_size(configs)
+    many = len(configs) > 1  # a portfolio (plan_portfolio checks its size)
     warnings: list = []
     timings: dict[str, float] = {}
     task = load_task(domain, problem, warnings, timings)
     print_warnings(warnings)
     verbose = opts["verbose"]
     _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
-    many = len(configs) > 1
 
     def run(config: EncodingConfig) -> Outcome:
         emit = Path(opts["emit_smt2"]) if opts["emit_smt2"] else None

@@ -55,7 +55,6 @@ class _WrapEvent:
     threshold: Fraction
     value: Fraction
     tokens: frozenset[tuple[str, bool]]
-    expr: Poly
 
 
 def find_wraps(task: ir.Task, field: dict[str, Poly], max_degree: int) -> dict[str, Wrap]:
@@ -119,7 +118,7 @@ def _parse_event(ev: ir.GroundEvent, x: str) -> _WrapEvent | None:
     value = _value_after(eff.op, eff.expr.constant_value(), root, direction)
     if value is None or (direction == "up") != (value < root):
         return None
-    return _WrapEvent(direction, root, value, tokens, cmp.expr)
+    return _WrapEvent(direction, root, value, tokens)
 
 
 def _value_after(op: str, amount: Fraction, root: Fraction, direction: str) -> Fraction | None:

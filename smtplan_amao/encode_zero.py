@@ -30,6 +30,7 @@ if TYPE_CHECKING:
 
 Term = Any
 Literal = tuple[str, bool]  # (atom, polarity)
+Jumps = tuple[Any, Any]  # an interval's wrap flags of one fluent: (up, down), None if absent
 
 
 def guard_literals(cond: ir.Condition) -> tuple[Literal, ...]:
@@ -66,7 +67,6 @@ class ZeroCrossing:
         self.paths = {p: trajectory(p, field, depth) for p in self.guards}
         self.wraps = find_wraps(task, field, depth) if config.wrap_in_interval else {}
         self.blocking = self._blocking(task)
-        self.jumps: dict[int, dict[str, tuple[Term | None, Term | None]]] = {}
 
     def _blocking(self, task: ir.Task) -> dict[tuple[str, str], set[tuple[Literal, ...]]]:
         """Per (wrap fluent, direction): the guards of preconditions that would notice it."""
@@ -92,23 +92,24 @@ class ZeroCrossing:
         duration = b.add([time, b.mul([b.num(-1), prev.time])])
         look = enc.conds.lookup(out, duration)
         changed = {}
-        self.jumps[i] = {}
+        jumps: dict[str, Jumps] = {}  # the wrap flags of this interval, per wrap fluent
         for f, path in self.traj.items():
             var = b.real(smt_name(f"h{i + 1}.in", f))
             raw = poly_term(b, path, look, prev.acts)
             if f in self.wraps:
-                raw = self._wrapped(i, self.wraps[f], out, raw)
+                raw, jumps[f] = self._wrapped(i, self.wraps[f], out, raw)
             enc.require(b.cmp("=", var, raw))
             changed[f] = var
         reached = SymState({**out.values, **changed})
         for poly in sorted(self.paths, key=str):
-            self._stable(poly, out, reached, prev, duration, i)
+            self._stable(poly, out, reached, prev, duration, jumps)
         return reached
 
-    def _wrapped(self, i: int, wrap: Wrap, out: SymState, raw: Term) -> Term:
-        """The value after at most one wrap inside interval ``i``, with its conditions."""
+    def _wrapped(self, i: int, wrap: Wrap, out: SymState, raw: Term) -> tuple[Term, Jumps]:
+        """The value after at most one wrap inside interval ``i``, with its conditions,
+        and the wrap flags (up, down; None for a direction without a wrap event)."""
         enc, b = self.enc, self.enc.b
-        x, period = out.values[wrap.fluent], b.num(wrap.period)
+        x = out.values[wrap.fluent]
         tokens = self._guard(tuple(sorted(wrap.tokens)), out)
         terms, flags = [raw], []
         for direction, event in (("up", wrap.up), ("down", wrap.down)):
@@ -117,10 +118,10 @@ class ZeroCrossing:
                 continue
             flag = b.boolean(smt_name(f"wrap{direction}", i, wrap.fluent))
             flags.append(flag)
-            sign = -1 if direction == "up" else 1
+            shift = b.num(-wrap.period if direction == "up" else wrap.period)
             cross, back = (wrap.hi, "<") if direction == "up" else (wrap.lo, ">")
             beyond = ">" if direction == "up" else "<"
-            after = b.add([raw, b.mul([b.num(sign), period])])
+            after = b.add([raw, shift])
             blocked = [
                 self._guard(g, out) for g in sorted(self.blocking.get((wrap.fluent, direction), ()))
             ]
@@ -138,11 +139,10 @@ class ZeroCrossing:
                     ),
                 )
             )
-            terms.append(b.ite(flag, b.mul([b.num(sign), period]), b.num(0)))
+            terms.append(b.ite(flag, shift, b.num(0)))
         if flags[0] is not None and flags[1] is not None:
             enc.require(b.not_(b.and_([flags[0], flags[1]])))
-        self.jumps[i][wrap.fluent] = (flags[0], flags[1])
-        return b.add(terms)
+        return b.add(terms), (flags[0], flags[1])
 
     def _stable(
         self,
@@ -151,13 +151,13 @@ class ZeroCrossing:
         reached: SymState,
         prev: HappeningVars,
         d: Term,
-        i: int,
+        jumps: dict[str, Jumps],
     ) -> None:
         enc, b = self.enc, self.enc.b
         pairs = [(enc.conds.value(poly, out), enc.conds.value(poly, reached))]
         jumped = sorted(poly.variables() & set(self.wraps))
         if jumped:  # linear in one wrap fluent: the sign is kept on both pieces
-            pairs = self._pieces(poly, self.wraps[jumped[0]], out, reached, i)
+            pairs = self._pieces(poly, self.wraps[jumped[0]], out, reached, jumps[jumped[0]])
         path = self.paths[poly]
         for _ in range(1, tau_degree(path)):
             path = tau_derivative(path)
@@ -177,13 +177,13 @@ class ZeroCrossing:
         ]
 
     def _pieces(
-        self, poly: Poly, wrap: Wrap, out: SymState, reached: SymState, i: int
+        self, poly: Poly, wrap: Wrap, out: SymState, reached: SymState, flags: Jumps
     ) -> list[tuple[Term, ...]]:
         """Sign pairs of ``poly`` over interval ``i`` with its possible wrap: the whole
         interval without a wrap, else from the start to the jump and from it to the end."""
         b, conds = self.enc.b, self.enc.conds
         start, end = conds.value(poly, out), conds.value(poly, reached)
-        up, down = self.jumps[i][wrap.fluent]
+        up, down = flags
         at = {v: b.num(poly.evaluate({wrap.fluent: v})) for v in (wrap.lo, wrap.hi)}
         flags = [f for f in (up, down) if f is not None]
         pairs: list[tuple[Term, ...]] = [(start, end, b.not_(b.or_(flags)))]
