@@ -33,7 +33,7 @@ def cascade(
     hv: HappeningVars,
 ) -> SymState:
     b = enc.b
-    state = process_effects(enc, f"h{i}.{tag}.p", state, motion)
+    state, motion = effects_fixpoint(enc, f"h{i}.{tag}.p", state, motion)
     proc_readers = enc.process_readers
     candidates = unique([*candidates, *proc_readers])
     for level in range(enc.config.cascade_depth):
@@ -52,12 +52,17 @@ def cascade(
         # of the active processes before each level: an event whose effect a process
         # undoes is a livelock
         written = set().union(*(effect_writes(ev.effects) for ev in candidates))
-        motion = resettle_effectful(enc, f"set.{i}.{tag}.{level}", new, motion, written)
-        new = process_effects(enc, f"h{i}.{tag}.p{level}", new, motion)
+        prefix = f"set.{i}.{tag}.{level}"
+        if enc.feedback:  # flags steer the motion: settle everything again, as the validator
+            motion = enc.settled_motion(prefix, new, None)
+        else:
+            motion = resettle_effectful(enc, prefix, new, motion, written)
+        new, motion = effects_fixpoint(enc, f"h{i}.{tag}.p{level}", new, motion)
         for ev, var in fires:  # livelock: still enabled right after firing
             enc.require(b.implies(var, b.not_(enc.conds.enabled(ev.precondition, new, motion))))
         readers = [e for v in sorted(written) for e in enc.readers.get(v, [])]
-        candidates = unique([*readers, *proc_readers] if readers else [])
+        moved = enc.moved if enc.feedback else []  # the re-settled motion may start any
+        candidates = unique([*readers, *proc_readers, *moved] if readers else [])
         state = new
     for ev in candidates:  # the fixpoint is reached within the depth
         enc.require(b.not_(enc.conds.enabled(ev.precondition, state, motion)))
@@ -79,6 +84,26 @@ def resettle_effectful(
     settled = Motion(enc.field, acts, enc.derivs, enc.config.max_taylor_degree)
     enc.define_acts(acts, state, settled, procs)
     return settled
+
+
+def effects_fixpoint(
+    enc: HappeningEncoder, prefix: str, state: SymState, motion: Motion
+) -> tuple[SymState, Motion]:
+    """The validator's loop before each cascade level: apply the Boolean effects of the
+    active processes and, where those effects steer activities (a gravity flag that
+    starts the propagation to downstream links), settle every activity again and repeat;
+    after ``settle_rounds`` rounds the effects must change nothing more (the fixpoint)."""
+    state = process_effects(enc, prefix, state, motion)
+    if not enc.feedback:
+        return state, motion
+    for r in range(enc.config.settle_rounds):
+        motion = enc.settled_motion(f"{prefix}.s{r}", state, None)
+        new = process_effects(enc, f"{prefix}.{r}", state, motion)
+        if r == enc.config.settle_rounds - 1:
+            for atom in sorted(enc.process_writes):
+                enc.require(enc.b.iff(new.values[atom], state.values[atom]))
+        state = new
+    return state, motion
 
 
 def process_effects(

@@ -53,13 +53,20 @@ class HappeningEncoder:
         # processes with Boolean effects (the paper's Original flags), what they write and
         # the events that read it: the same in every cascade, computed once
         self.effectful = [p for p in self.task.processes if p.effects]
-        process_writes = set().union(*(effect_writes(p.effects) for p in self.effectful))
-        self.process_readers = [e for v in sorted(process_writes) for e in self.readers.get(v, [])]
+        self.process_writes = set().union(*(effect_writes(p.effects) for p in self.effectful))
+        self.process_readers = [
+            e for v in sorted(self.process_writes) for e in self.readers.get(v, [])
+        ]
+        # flags that processes set and process preconditions read: activities must be
+        # settled again after those effects (``settle_rounds``); 0 rounds: never
+        self.feedback = config.settle_rounds > 0 and any(
+            cond_vars(p.precondition) & self.process_writes for p in self.task.processes
+        )
         # after an action: readers of what actions write, and every event whose right
         # limit depends on the motion (an action may start or stop processes)
-        moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
+        self.moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
         self.after_action = unique(
-            [e for v in sorted(writes) for e in self.readers.get(v, [])] + moved
+            [e for v in sorted(writes) for e in self.readers.get(v, [])] + self.moved
         )
         self.derivs: dict = {}
 
@@ -146,7 +153,7 @@ class HappeningEncoder:
             last = k == self.config.actions_per_happening - 1
             if self.config.cascade_between_actions or last:
                 outgoing = hv.acts if last else None
-                settled = self._settled(f"set.{i}.{k}", state, outgoing)
+                settled = self.settled_motion(f"set.{i}.{k}", state, outgoing)
                 state = cascade(self, i, f"c{k + 1}", state, settled, self.after_action, hv)
         hv.state_out = state
         hv.busy = b.or_(signals)
@@ -172,7 +179,9 @@ class HappeningEncoder:
         self.define_acts(acts, hv.state_in, motion, fresh)
         return acts
 
-    def _settled(self, prefix: str, state: SymState, outgoing: dict[str, Term] | None) -> Motion:
+    def settled_motion(
+        self, prefix: str, state: SymState, outgoing: dict[str, Term] | None
+    ) -> Motion:
         """The activities settled at ``state`` (right after an action), as the validator
         settles them before the events of a cascade level. A process without numeric
         conditions is active iff its precondition holds (after the last slot: the outgoing

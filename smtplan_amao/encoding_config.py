@@ -40,6 +40,7 @@ class EncodingConfig:
     restart_base_s: float = 2.0  # a check timed out after this restarts (new seed), 2x longer
     min_separation: float | str = 0  # least time between two happenings with actions
     wrap_in_interval: bool = True  # an interval may carry one wrap of each wrap fluent
+    settle_rounds: int = 1  # re-settlings after Boolean process effects that steer activity
 
     @property
     def separation(self) -> Fraction:
@@ -51,6 +52,8 @@ class EncodingConfig:
             raise InputError("actions_per_happening must be at least 1")
         if self.cascade_depth < 1:
             raise InputError("cascade_depth must be at least 1")
+        if self.settle_rounds < 0:
+            raise InputError("settle_rounds must not be negative")
         if self.restarts not in ("off", "nonlinear", "always"):
             raise InputError(
                 "unknown restarts mode", expected="off, nonlinear or always", found=self.restarts
