@@ -29,9 +29,22 @@ def switches(preset: str) -> dict[str, Any]:
     return {k: v for k, v in values.items() if k not in ("name", "description")}
 
 
-def changed(preset: str, baseline: str) -> str:
+def recorded_switches(records: list[Record]) -> dict[str, dict[str, Any]]:
+    """Per preset, the switches its runs recorded (studies before 2026-12-13: none)."""
+    out: dict[str, dict[str, Any]] = {}
+    for r in records:
+        if r.get("kind") == "smtplan" and isinstance(r.get("switches"), dict):
+            out.setdefault(preset_of(r["planner"]), r["switches"])
+    return out
+
+
+def changed(preset: str, baseline: str, recorded: dict[str, dict[str, Any]] | None = None) -> str:
+    """The switches of ``preset`` that differ from ``baseline``: as the study recorded
+    them, else as the presets in ``encodings/`` are today."""
+    recorded = recorded or {}
     try:
-        mine, base = switches(preset), switches(baseline)
+        mine = recorded.get(preset) or switches(preset)
+        base = recorded.get(baseline) or switches(baseline)
     except Exception:  # noqa: BLE001 - a preset removed since the study ran
         return "?"
     diff = [f"{k} = {mine[k]}" for k in mine if mine[k] != base.get(k)]
@@ -90,7 +103,8 @@ def ablation_text(records: list[Record], baseline: str = "default") -> str:
     if base is None:
         return "# Ablation\n\nNo runs.\n"
     ref = table[base]
-    rows = [_row(name, values, ref, preset_of(base)) for name, values in table.items()]
+    recorded = recorded_switches(records)
+    rows = [_row(name, values, ref, preset_of(base), recorded) for name, values in table.items()]
     header = [
         "preset",
         "switches vs baseline",
@@ -112,19 +126,25 @@ def ablation_text(records: list[Record], baseline: str = "default") -> str:
             "",
             "## Which switch matters",
             "",
-            *verdicts(table, base),
+            *verdicts(table, base, recorded),
             "",
         ]
     )
 
 
-def _row(name: str, v: dict[str, Any], ref: dict[str, Any], baseline: str) -> list[Any]:
+def _row(
+    name: str,
+    v: dict[str, Any],
+    ref: dict[str, Any],
+    baseline: str,
+    recorded: dict[str, dict[str, Any]],
+) -> list[Any]:
     size, ref_size = v["size"], ref["size"]
     ratio = size[1] / ref_size[1] if size and ref_size and ref_size[1] else None
     shown = f"{size[0]:.0f} / {size[1]:.0f}" if size else "–"
     return [
         f"`{preset_of(name)}`",
-        changed(preset_of(name), baseline),
+        changed(preset_of(name), baseline, recorded),
         f"{v['solved']} of {v['runs']}",
         f"{v['solved'] - ref['solved']:+d}",
         _fmt(v["par10"]),
@@ -135,7 +155,9 @@ def _row(name: str, v: dict[str, Any], ref: dict[str, Any], baseline: str) -> li
     ]
 
 
-def verdicts(table: dict[str, dict[str, Any]], base: str) -> list[str]:
+def verdicts(
+    table: dict[str, dict[str, Any]], base: str, recorded: dict[str, dict[str, Any]] | None = None
+) -> list[str]:
     """One sentence per preset, the biggest effect first."""
     ref = table[base]
     others = [(n, v) for n, v in table.items() if n != base]
@@ -151,7 +173,7 @@ def verdicts(table: dict[str, dict[str, Any]], base: str) -> list[str]:
     for name, v in others:
         ratio = v["par10"] / ref["par10"] if ref["par10"] else float("nan")
         lines.append(
-            f"- `{preset_of(name)}` ({changed(preset_of(name), preset_of(base))}): "
+            f"- `{preset_of(name)}` ({changed(preset_of(name), preset_of(base), recorded)}): "
             f"{v['solved'] - ref['solved']:+d} solved, PAR10 x{ratio:.2f}."
         )
     top, top_v = others[0]

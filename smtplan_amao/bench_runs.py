@@ -113,7 +113,7 @@ _RUNNERS = {"smtplan": run_smtplan, "enhsp": run_enhsp_spec, "cmd": run_cmd}
 
 
 def _base(spec: PlannerSpec, problem: Problem, limits: Limits) -> dict[str, Any]:
-    return {
+    base = {
         "key": run_key(spec.text, problem.id),
         "planner": spec.text,
         "kind": spec.kind,
@@ -123,6 +123,11 @@ def _base(spec: PlannerSpec, problem: Problem, limits: Limits) -> dict[str, Any]
         "params": problem.params,
         "limits": asdict(limits) | {"wall_s": limits.wall()},
     }
+    if spec.kind == "smtplan":  # the preset as it was: presets change, studies stay
+        from .bench_ablate import switches
+
+        base["switches"] = switches(spec.config)
+    return base
 
 
 def run_key(planner: str, problem_id: str) -> str:

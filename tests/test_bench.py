@@ -252,6 +252,34 @@ def test_smtplan_planner_in_a_study(suite: Path) -> None:
     record = execute("smtplan:default", problem, Limits(60, 2048), use_val=False)
     assert record["status"] == "solved", record["reason"]
     assert record["bound"] >= 1 and record["bounds"][-1]["result"] == "sat"
+    assert record["switches"]["actions_per_happening"] == 2  # the preset as it ran
+
+
+def test_ablation_describes_presets_as_the_study_recorded_them() -> None:
+    """A preset changed after the study (the default gained a switch) must not change
+    what an old study's report says the ablated switch was."""
+    from smtplan_amao.bench_ablate import ablation_text, switches
+
+    today = switches("default")
+    then = today | {"wrap_in_interval": False}
+    records = [
+        {
+            "key": f"{preset}|p",
+            "planner": f"smtplan:{preset}",
+            "kind": "smtplan",
+            "problem": "p",
+            "params": {},
+            "status": "solved",
+            "cpu_s": 1.0,
+            "limits": {"cpu_s": 60},
+            "switches": recorded,
+        }
+        for preset, recorded in (("default", then), ("wrap-in-interval", today))
+    ]
+    text = ablation_text(records)
+    assert "| `wrap-in-interval` | wrap_in_interval = True |" in text
+    del records[0]["switches"], records[1]["switches"]  # older studies: today's presets
+    assert "| `wrap-in-interval` | (none) |" in ablation_text(records)
 
 
 def test_smtplan_is_stopped_by_the_cpu_limit_not_a_shorter_wall_deadline() -> None:
