@@ -131,6 +131,8 @@ def outcome_json(out: Outcome) -> dict[str, Any]:
     if out.reason:
         data["reason"] = out.reason
     data["rejected_models"] = len(out.rejected)
+    if out.cone_rejected:
+        data["cone_rejected_models"] = out.cone_rejected
     return data
 
 
@@ -224,6 +226,12 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
         if out.rejected:  # models the validator rejected, excluded before this answer
             click.echo(f"rejected models: {len(out.rejected)}", err=True)
+        if out.cone_rejected:  # the search started again without the cone of influence
+            click.echo(
+                f"rejected models with the cone of influence: {out.cone_rejected};"
+                " searched again with the whole task",
+                err=True,
+            )
     text = None
     if out.plan is not None:
         text = write_val(fold(out.plan))  # durative actions as (A args) [d]

@@ -7,7 +7,7 @@ carries a status that maps one-to-one onto the documented exit codes.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +44,7 @@ class Outcome:
     reason: str = ""
     objective: str = ""  # with an optimisation: e.g. "makespan 10/3", "minimize (cost) = 5"
     rejected: list[str] = field(default_factory=list)  # models the validator rejected
+    cone_rejected: int = 0  # ... in a first search with the cone of influence, given up
 
     @property
     def exit_code(self) -> int:
@@ -51,6 +52,35 @@ class Outcome:
 
 
 def plan_task(
+    task: ir.Task,
+    config: EncodingConfig,
+    backend: str = "z3",
+    bounds: range = range(0, 31),
+    time_limit: float | None = None,
+    emit_dir: Path | None = None,
+    optimize: bool | str = False,
+    on_bound: Any = None,
+    measure: bool = False,
+) -> Outcome:
+    """Deepen, decode and validate; see :func:`_plan_task`. The validator simulates the
+    whole task, the cone of influence only what reaches the goal: when a part the cone
+    dropped (a process that chatters or an event that livelocks off the goal's path)
+    made the validator reject every model, the search starts again with all of it."""
+    began = time.time()
+    args = (backend, bounds)
+    rest = (emit_dir, optimize, on_bound, measure)
+    try:
+        return _plan_task(task, config, *args, time_limit, *rest)
+    except RejectedModel as exc:
+        if not getattr(exc, "cone_dropped", False):
+            raise
+        left = None if time_limit is None else max(0.0, time_limit - (time.time() - began))
+        out = _plan_task(task, replace(config, cone_of_influence=False), *args, left, *rest)
+        out.cone_rejected = len(exc.rejected)
+        return out
+
+
+def _plan_task(
     task: ir.Task,
     config: EncodingConfig,
     backend: str = "z3",
@@ -83,9 +113,11 @@ def plan_task(
             return out
         if result.status != "sat" or result.bound is None:
             if out.rejected:  # not "no plan": the encoding met one of its approximations
-                raise RejectedModel(
+                exc = RejectedModel(
                     f"{len(out.rejected)} model(s) rejected; the last:\n" + out.rejected[-1]
                 )
+                exc.rejected, exc.cone_dropped = out.rejected, _cone_dropped(task, enc.task)
+                raise exc
             return out
         n = result.bound
         start = time.perf_counter()
@@ -106,6 +138,11 @@ def plan_task(
         out.plan, out.report = trim_plan(task, out.plan, out.report, deadline)
         out.timings["trim"] = time.perf_counter() - start
     return out
+
+
+def _cone_dropped(task: ir.Task, kept: ir.Task) -> bool:
+    parts = ("actions", "processes", "events")
+    return any(len(getattr(kept, p)) < len(getattr(task, p)) for p in parts)
 
 
 def _decode_some_model(

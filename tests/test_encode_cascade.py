@@ -15,7 +15,7 @@ from smtplan_amao.decode import RejectedModel
 from smtplan_amao.encoding_config import EncodingConfig
 from smtplan_amao.errors import InputError
 from smtplan_amao.pipeline import load_task
-from smtplan_amao.plan import read_plan
+from smtplan_amao.plan import parse_plan, read_plan
 from smtplan_amao.planner import plan_task
 from smtplan_amao.validate import validate
 
@@ -60,3 +60,15 @@ def test_a_plan_that_ends_before_the_chattering_is_found(rounds: int) -> None:
 def test_settle_rounds_must_not_be_negative() -> None:
     with pytest.raises(InputError, match="settle_rounds"):
         EncodingConfig(settle_rounds=-1)
+
+
+def test_a_part_the_cone_dropped_that_chatters_makes_the_planner_search_the_whole_task() -> None:
+    """The goal reads only (free), so the cone of influence drops what chatters; the
+    validator rejects every model of the reduced encoding, and the planner searches
+    again without the cone: "no plan", not an internal error (planner.plan_task)."""
+    task = task_of("flag-steer-free")
+    outcome = plan_task(task, EncodingConfig(), bounds=range(0, 3))
+    assert outcome.status == "no-plan-in-bound"
+    assert outcome.cone_rejected > 0 and outcome.rejected == []
+    release = parse_plan("0: (release)\n")
+    assert "does not settle" in validate(task, release).describe()
