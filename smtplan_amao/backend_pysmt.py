@@ -29,17 +29,21 @@ class PysmtBackend:
         self.solver_name = solver_name
         self.solver = self.env.factory.Solver(name=solver_name, logic=None)
         self.assertions: list[Term] = []
+        self.names: set[str] = set()  # every variable made: the formula's (size())
         self.reason = ""  # why the last check was unknown
         self.true = self.mgr.TRUE()
         self.false = self.mgr.FALSE()
 
     def real(self, name: str) -> Term:
+        self.names.add(name)
         return self.mgr.Symbol(name, REAL)
 
     def boolean(self, name: str) -> Term:
+        self.names.add(name)
         return self.mgr.Symbol(name, BOOL)
 
     def integer_as_real(self, name: str) -> Term:
+        self.names.add(name)
         return self.mgr.ToReal(self.mgr.Symbol(name, INT))
 
     def num(self, value: Fraction | int) -> Term:
@@ -125,5 +129,8 @@ class PysmtBackend:
         return buf.getvalue()
 
     def size(self) -> tuple[int, int]:
-        formula = self.mgr.And(list(self.assertions))
-        return len(formula.get_free_variables()), len(self.assertions)
+        """(variables made, assertions): see the z3 back end's ``size``."""
+        return len(self.names), len(self.assertions)
+
+    def walked_size(self) -> int:
+        return len(self.mgr.And(list(self.assertions)).get_free_variables())

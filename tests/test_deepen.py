@@ -15,6 +15,7 @@ from smtplan_amao.pipeline import load_task
 from smtplan_amao.planner import plan_task
 
 FIX = Path(__file__).parent / "fixtures" / "validator"
+ROOT = Path(__file__).parent.parent
 NO_WRAP = EncodingConfig(wrap_in_interval=False)  # every wrap is a happening
 PROBLEMS = [("tank", "tank"), ("angle", "angle"), ("fall", "fall"), ("cascade", "cascade")]
 
@@ -112,3 +113,32 @@ def test_default_restarts_only_nonlinear_tasks() -> None:
     for task, expected in ((linear, False), (falling, True)):
         enc = HappeningEncoder(task, EncodingConfig(), make_backend("z3", True))
         assert _restarting(enc) is expected
+
+
+SIZED = [
+    FIX / "tank",
+    FIX / "flag-fight",
+    FIX.parent / "planner" / "original-mcu-0.5-n03-t1",  # process flags, wraps, gravity
+    FIX.parent / "planner" / "modified-mcua-0.5-n03-t1",  # chained flows
+]
+
+
+@pytest.mark.parametrize("backend", ["z3", "pysmt"])
+@pytest.mark.parametrize("case", SIZED, ids=lambda p: p.name)
+def test_formula_size_counts_the_variables_a_walk_of_the_formula_finds(
+    case: Path, backend: str
+) -> None:
+    """``size()`` counts the variables the encoder made instead of walking the formula
+    at every bound (which cost 40% of a run): the two agree, bound after bound."""
+    if case.parent.name == "planner":  # a suite problem: formulation-level-...
+        formulation, level = case.name.split("-")[:2]
+        domain = ROOT / "domains" / f"{level}-{formulation}.pddl"
+        task = load_task(domain, case.parent / f"{case.name}.pddl")
+    else:
+        task = load_task(f"{case}-domain.pddl", f"{case}-problem.pddl")
+    enc = HappeningEncoder(task, EncodingConfig(), make_backend(backend))
+    for n in range(3):
+        while len(enc.happenings) <= n:
+            enc.extend()
+        enc.end_literal(n)
+        assert enc.b.size()[0] == enc.b.walked_size() > 0
