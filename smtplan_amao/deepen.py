@@ -61,7 +61,8 @@ def deepen(
             enc.b.reason = "time limit reached while encoding"
             result.status = "unknown"
             return result
-        answer = check_with_restarts(enc, lit, deadline)
+        previous = result.records[-1].solve_s if result.records else None
+        answer = check_with_restarts(enc, lit, deadline, previous)
         record = BoundRecord(n, answer, encoded - start, time.perf_counter() - encoded)
         if measure:
             record.variables, record.assertions = enc.b.size()
@@ -86,13 +87,19 @@ def _restarting(enc: HappeningEncoder) -> bool:
     return mode == "always" or (mode == "nonlinear" and enc.task.flow_kind() not in NO_FLOW)
 
 
-def check_with_restarts(enc: HappeningEncoder, lit: object, deadline: float | None) -> str:
-    """One check; with restarts a sequence of checks of 1, 2, 4, ... times
-    ``restart_base_s``, each by a fresh solver with a new random seed, until an answer or
-    the deadline (restarts cut the heavy tail of the solver's run times)."""
+def check_with_restarts(
+    enc: HappeningEncoder, lit: object, deadline: float | None, previous_s: float | None = None
+) -> str:
+    """One check; with restarts a sequence of checks of 1, 2, 4, ... times a first
+    budget, each by a fresh solver with a new random seed, until an answer or the
+    deadline (restarts cut the heavy tail of the solver's run times). The first budget
+    is ``restart_base_s``, or ``restart_scale`` times the previous bound's solving time
+    when that is longer: a bound typically costs a few times the one before, and a
+    restart before that throws the work away."""
     b, base = enc.b, enc.config.restart_base_s
     if base <= 0 or not getattr(b, "can_reseed", False) or not _restarting(enc):
         return b.check([lit], remaining(deadline))
+    base = max(base, enc.config.restart_scale * (previous_s or 0.0))
     budget, seed = base, 0
     while True:
         left = remaining(deadline)

@@ -38,6 +38,7 @@ class EncodingConfig:
     trim_plan: bool = True  # post-pass: drop the steps the validator shows unneeded
     restarts: str = "nonlinear"  # "off", "nonlinear" (motion not linear in time), "always"
     restart_base_s: float = 2.0  # a check timed out after this restarts (new seed), 2x longer
+    restart_scale: float = 0.0  # ... or after this times the previous bound's solve time
     min_separation: float | str = 0  # least time between two happenings with actions
     wrap_in_interval: bool = True  # an interval may carry one wrap of each wrap fluent
     settle_rounds: int = 1  # re-settlings after Boolean process effects that steer activity
@@ -52,6 +53,8 @@ class EncodingConfig:
             raise InputError("actions_per_happening must be at least 1")
         if self.cascade_depth < 1:
             raise InputError("cascade_depth must be at least 1")
+        if self.restart_scale < 0:
+            raise InputError("restart_scale must not be negative")
         if self.settle_rounds < 0:
             raise InputError("settle_rounds must not be negative")
         if self.restarts not in ("off", "nonlinear", "always"):

@@ -142,3 +142,44 @@ def test_formula_size_counts_the_variables_a_walk_of_the_formula_finds(
             enc.extend()
         enc.end_literal(n)
         assert enc.b.size()[0] == enc.b.walked_size() > 0
+
+
+class _TimedBackend:
+    """A solver that needs ``needed`` seconds: a shorter budget times out."""
+
+    can_reseed = True
+
+    def __init__(self, needed: float) -> None:
+        self.needed, self.budgets, self.reason = needed, [], ""
+
+    def check(self, assumptions, timeout_s):
+        self.budgets.append(timeout_s)
+        self.reason = "timeout" if timeout_s < self.needed else ""
+        return "unknown" if self.reason else "sat"
+
+    def reseed(self, seed: int) -> None:
+        pass
+
+
+@pytest.mark.parametrize(
+    ("scale", "previous", "budgets"),
+    [
+        (0.0, 3.0, [2.0, 4.0, 8.0]),  # absolute: 2 s, doubling
+        (10.0, 3.0, [30.0]),  # ten times the previous bound's 3 s: no restart
+        (10.0, 0.1, [2.0, 4.0, 8.0]),  # never below restart_base_s
+        (10.0, None, [2.0, 4.0, 8.0]),  # the first bound
+    ],
+)
+def test_restart_budget_grows_with_the_previous_bound(scale, previous, budgets) -> None:
+    from types import SimpleNamespace
+
+    from smtplan_amao.deepen import check_with_restarts
+
+    backend = _TimedBackend(needed=7.0)
+    enc = SimpleNamespace(
+        b=backend,
+        config=EncodingConfig(restarts="always", restart_scale=scale),
+        task=SimpleNamespace(flow_kind=lambda: "polynomial"),
+    )
+    assert check_with_restarts(enc, None, None, previous) == "sat"
+    assert backend.budgets == budgets
