@@ -133,6 +133,8 @@ def outcome_json(out: Outcome) -> dict[str, Any]:
     data["rejected_models"] = len(out.rejected)
     if out.cone_rejected:
         data["cone_rejected_models"] = out.cone_rejected
+    if out.resettled:
+        data["rejected_before_exact_settling"] = out.resettled
     return data
 
 
@@ -226,6 +228,12 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
         if out.rejected:  # models the validator rejected, excluded before this answer
             click.echo(f"rejected models: {len(out.rejected)}", err=True)
+        if out.resettled:  # the search started again with the exact settling
+            click.echo(
+                f"rejected models before settling exactly: {out.resettled};"
+                " searched again with settle_rounds = 1",
+                err=True,
+            )
         if out.cone_rejected:  # the search started again without the cone of influence
             click.echo(
                 f"rejected models with the cone of influence: {out.cone_rejected};"

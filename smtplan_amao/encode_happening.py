@@ -59,9 +59,10 @@ class HappeningEncoder:
         ]
         # flags that processes set and process preconditions read: activities must be
         # settled again after those effects (``settle_rounds``); 0 rounds: never
-        self.feedback = config.settle_rounds > 0 and any(
+        self.steering = any(
             cond_vars(p.precondition) & self.process_writes for p in self.task.processes
         )
+        self.feedback = config.settle_rounds > 0 and self.steering
         # after an action: readers of what actions write, and every event whose right
         # limit depends on the motion (an action may start or stop processes)
         self.moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]

@@ -41,7 +41,8 @@ class EncodingConfig:
     restart_scale: float = 0.0  # ... or after this times the previous bound's solve time
     min_separation: float | str = 0  # least time between two happenings with actions
     wrap_in_interval: bool = True  # an interval may carry one wrap of each wrap fluent
-    settle_rounds: int = 1  # re-settlings after Boolean process effects that steer activity
+    settle_rounds: int = 0  # re-settlings after Boolean process effects that steer activity
+    settle_on_rejection: bool = True  # ... 1 from bound 0 on once the validator rejects a model
 
     @property
     def separation(self) -> Fraction:

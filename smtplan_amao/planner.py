@@ -45,6 +45,7 @@ class Outcome:
     objective: str = ""  # with an optimisation: e.g. "makespan 10/3", "minimize (cost) = 5"
     rejected: list[str] = field(default_factory=list)  # models the validator rejected
     cone_rejected: int = 0  # ... in a first search with the cone of influence, given up
+    resettled: int = 0  # models rejected before the search restarted with settle_rounds = 1
 
     @property
     def exit_code(self) -> int:
@@ -121,10 +122,19 @@ def _plan_task(
             return out
         n = result.bound
         start = time.perf_counter()
+        seen = len(out.rejected)
         decoded = _decode_some_model(task, enc, n, deadline, out.rejected)
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
         todo = range(n + todo.step, todo.stop, todo.step)
+        if decoded is None and len(out.rejected) > seen and _settles_lazily(enc):
+            # the validator met what the cheaper formula leaves out: the exact one,
+            # from the first bound again (the two formulas differ, not only add)
+            config = replace(config, settle_rounds=1)
+            enc = HappeningEncoder(
+                task, config, make_backend(backend, config.solver_preprocess), also
+            )
+            todo, out.resettled, out.rejected = bounds, len(out.rejected), []
     plan, report = decoded
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
     if target is not None:
@@ -138,6 +148,11 @@ def _plan_task(
         out.plan, out.report = trim_plan(task, out.plan, out.report, deadline)
         out.timings["trim"] = time.perf_counter() - start
     return out
+
+
+def _settles_lazily(enc: HappeningEncoder) -> bool:
+    config = enc.config
+    return config.settle_on_rejection and config.settle_rounds == 0 and enc.steering
 
 
 def _cone_dropped(task: ir.Task, kept: ir.Task) -> bool:

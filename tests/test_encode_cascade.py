@@ -29,9 +29,16 @@ def task_of(problem: str):
 
 
 def test_a_flag_that_steers_motion_is_settled_again_so_no_model_is_rejected() -> None:
-    outcome = plan_task(task_of("flag-steer"), EncodingConfig(), bounds=range(0, 4))
+    exact = EncodingConfig(settle_rounds=1)
+    outcome = plan_task(task_of("flag-steer"), exact, bounds=range(0, 4))
     assert outcome.status == "no-plan-in-bound"
-    assert outcome.rejected == []
+    assert outcome.rejected == [] and outcome.resettled == 0
+
+
+def test_by_default_the_search_settles_exactly_once_the_validator_rejects_a_model() -> None:
+    outcome = plan_task(task_of("flag-steer"), EncodingConfig(), bounds=range(0, 4))
+    assert outcome.status == "no-plan-in-bound"  # the exact search's answer stands
+    assert outcome.resettled > 0 and outcome.rejected == []
 
 
 def test_the_validator_finds_the_release_chatters() -> None:
@@ -44,7 +51,8 @@ def test_the_validator_finds_the_release_chatters() -> None:
 
 def test_without_settling_again_the_encoding_lets_the_chattering_through() -> None:
     with pytest.raises(RejectedModel, match="does not settle"):
-        plan_task(task_of("flag-steer"), EncodingConfig(settle_rounds=0), bounds=range(0, 4))
+        never = EncodingConfig(settle_rounds=0, settle_on_rejection=False)
+        plan_task(task_of("flag-steer"), never, bounds=range(0, 4))
 
 
 @pytest.mark.parametrize("rounds", [1, 2])
