@@ -68,44 +68,49 @@ def plan_task(
     dropped (a process that chatters or an event that livelocks off the goal's path)
     made the validator reject every model, the search starts again with all of it."""
     began = time.time()
-    args = (backend, bounds)
-    rest = (emit_dir, optimize, on_bound, measure)
+    search = Search(backend, bounds, emit_dir, optimize, on_bound, measure)
     try:
-        return _plan_task(task, config, *args, time_limit, *rest)
+        return _plan_task(task, config, search, time_limit)
     except RejectedModel as exc:
         if not getattr(exc, "cone_dropped", False):
             raise
         left = None if time_limit is None else max(0.0, time_limit - (time.time() - began))
-        out = _plan_task(task, replace(config, cone_of_influence=False), *args, left, *rest)
+        out = _plan_task(task, replace(config, cone_of_influence=False), search, left)
         out.cone_rejected = len(exc.rejected)
         return out
 
 
+@dataclass(frozen=True)
+class Search:
+    """How a search runs: the arguments of :func:`plan_task` besides task and time."""
+
+    backend: str
+    bounds: range
+    emit_dir: Path | None
+    optimize: bool | str
+    on_bound: Any
+    measure: bool
+
+
 def _plan_task(
-    task: ir.Task,
-    config: EncodingConfig,
-    backend: str = "z3",
-    bounds: range = range(0, 31),
-    time_limit: float | None = None,
-    emit_dir: Path | None = None,
-    optimize: bool | str = False,
-    on_bound: Any = None,
-    measure: bool = False,
+    task: ir.Task, config: EncodingConfig, search: Search, time_limit: float | None
 ) -> Outcome:
     began = time.time()
     deadline = None if time_limit is None else began + time_limit
     start = time.perf_counter()
-    target = target_of(optimize, task)
+    target = target_of(search.optimize, task)
     # ``auto`` never enlarges the search's formula: a metric outside the goal's cone of
     # influence is then left alone; ``metric`` keeps its fluents in the encoding
-    also = metric_fluents(target) if optimize != "auto" else frozenset()
-    enc = HappeningEncoder(task, config, make_backend(backend, config.solver_preprocess), also)
+    also = metric_fluents(target) if search.optimize != "auto" else frozenset()
+    enc = HappeningEncoder(
+        task, config, make_backend(search.backend, config.solver_preprocess), also
+    )
     if target is not None and not metric_fluents(target) <= set(enc.task.fluents):
         target = None
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
-    decoded, todo = None, bounds
+    decoded, todo = None, search.bounds
     while decoded is None:
-        result = deepen(enc, todo, deadline, emit_dir, on_bound, measure)
+        result = deepen(enc, todo, deadline, search.emit_dir, search.on_bound, search.measure)
         out.records += result.records
         out.timings["encode"] = sum(r.encode_s for r in out.records)
         out.timings["solve"] = sum(r.solve_s for r in out.records)
@@ -132,14 +137,14 @@ def _plan_task(
             # from the first bound again (the two formulas differ, not only add)
             config = replace(config, settle_rounds=1)
             enc = HappeningEncoder(
-                task, config, make_backend(backend, config.solver_preprocess), also
+                task, config, make_backend(search.backend, config.solver_preprocess), also
             )
-            todo, out.resettled, out.rejected = bounds, len(out.rejected), []
+            todo, out.resettled, out.rejected = search.bounds, len(out.rejected), []
     plan, report = decoded
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
     if target is not None:
         start = time.perf_counter()
-        until = deadline_for(optimize, deadline, time.time() - began)
+        until = deadline_for(search.optimize, deadline, time.time() - began)
         out.plan, out.report, out.optimal = improve(task, enc, n, (plan, report), target, until)
         out.objective = describe(target, out.report)
         out.timings["optimize"] = time.perf_counter() - start
