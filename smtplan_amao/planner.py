@@ -102,9 +102,7 @@ def _plan_task(
     # ``auto`` never enlarges the search's formula: a metric outside the goal's cone of
     # influence is then left alone; ``metric`` keeps its fluents in the encoding
     also = metric_fluents(target) if search.optimize != "auto" else frozenset()
-    enc = HappeningEncoder(
-        task, config, make_backend(search.backend, config.solver_preprocess), also
-    )
+    enc = _encoder(task, config, search, also)
     if target is not None and not metric_fluents(target) <= set(enc.task.fluents):
         target = None
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
@@ -135,10 +133,7 @@ def _plan_task(
         if decoded is None and len(out.rejected) > seen and _settles_lazily(enc):
             # the validator met what the cheaper formula leaves out: the exact one,
             # from the first bound again (the two formulas differ, not only add)
-            config = replace(config, settle_rounds=1)
-            enc = HappeningEncoder(
-                task, config, make_backend(search.backend, config.solver_preprocess), also
-            )
+            enc = _encoder(task, replace(config, settle_rounds=1), search, also)
             todo, out.resettled, out.rejected = search.bounds, len(out.rejected), []
     plan, report = decoded
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
@@ -153,6 +148,14 @@ def _plan_task(
         out.plan, out.report = trim_plan(task, out.plan, out.report, deadline)
         out.timings["trim"] = time.perf_counter() - start
     return out
+
+
+def _encoder(
+    task: ir.Task, config: EncodingConfig, search: Search, also: frozenset[str]
+) -> HappeningEncoder:
+    return HappeningEncoder(
+        task, config, make_backend(search.backend, config.solver_preprocess), also
+    )
 
 
 def _settles_lazily(enc: HappeningEncoder) -> bool:
