@@ -8,6 +8,7 @@ planners in one process never share state; the solver is any pysmt solver name
 from __future__ import annotations
 
 import io
+import warnings
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -58,6 +59,13 @@ class PysmtBackend:
         if not items:
             return self.num(1)
         return items[0] if len(items) == 1 else self.mgr.Times(list(items))
+
+    def div(self, a: Term, b: Term) -> Term:
+        # A divisor that is 0 in some state is built too (its guard, divisor != 0, is
+        # false there): pysmt's warning about it says nothing to our users.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            return self.mgr.Div(a, b)
 
     def ite(self, cond: Term, then: Term, other: Term) -> Term:
         return self.mgr.Ite(cond, then, other)

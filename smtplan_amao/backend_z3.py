@@ -103,6 +103,9 @@ class Z3Backend:
             return items[0]
         return z3.ArithRef(z3.Z3_mk_mul(self.ctx.ref(), *self._array(items)), self.ctx)
 
+    def div(self, a: Term, b: Term) -> Term:
+        return z3.ArithRef(z3.Z3_mk_div(self.ctx.ref(), self._ast(a), self._ast(b)), self.ctx)
+
     def ite(self, cond: Term, then: Term, other: Term) -> Term:
         ast = z3.Z3_mk_ite(self.ctx.ref(), self._ast(cond), self._ast(then), self._ast(other))
         return z3.z3._to_expr_ref(ast, self.ctx)

@@ -108,6 +108,4 @@ def _exclusive_value(conds: Conditions, eff: ir.NumericEffect, old: Term, state:
         return b.mul([old, rhs])
     if eff.expr.is_constant() and eff.expr.constant_value() != 0:
         return b.mul([old, b.num(Fraction(1) / eff.expr.constant_value())])
-    from .errors import UnsupportedFeature
-
-    raise UnsupportedFeature("scale-down by a non-constant expression", found=str(eff.expr))
+    return b.div(old, rhs)

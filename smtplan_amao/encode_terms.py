@@ -24,7 +24,7 @@ from typing import Any
 from . import ir
 from .backend_registry import Backend
 from .encode_flows import ACT, TAU, lie_derivative
-from .poly import Poly
+from .poly import Poly, Reciprocal
 
 Term = Any
 
@@ -91,7 +91,10 @@ def poly_groups(
         guard = tuple(v for v, _ in mono if v.startswith(ACT))
         factors = [] if coeff == 1 else [b.num(coeff)]
         for var, exp in mono:
-            if not var.startswith(ACT):
+            if isinstance(var, Reciprocal):  # 1/d: SMT division (nonlinear unless d is fixed)
+                inverse = b.div(b.num(1), poly_term(b, var.den, lookup, acts))
+                factors.extend([inverse] * exp)
+            elif not var.startswith(ACT):
                 factors.extend([lookup(var)] * exp)
         groups.setdefault(guard, []).append(b.mul(factors) if factors else b.num(1))
     parts = []

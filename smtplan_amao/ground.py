@@ -11,7 +11,7 @@ from . import syntax as S
 from .errors import InputError, UnsupportedFeature
 from .poly import Poly
 from .read_common import supertypes
-from .simplify import conj, disj, negate
+from .simplify import conj, disj, divisors_defined, negate
 
 Binding = dict[str, str]
 
@@ -39,6 +39,7 @@ class Grounder:
         self.dynamic_preds, self.dynamic_funcs = changed_names(
             domain.operators, tuple(t.effect for t in problem.timed_facts)
         )
+        self.continuous_funcs = continuous_names(domain.operators)
         self.objects = {**domain.constants, **problem.objects}
         self.facts = {ground_name(f.name, f.args) for f in problem.init_facts}
         self.values = {
@@ -120,7 +121,7 @@ class Grounder:
             return ir.FALSE  # a comparison on an undefined value is false
         if expr.is_constant():
             return ir.Truth(_compare(f.op, expr.constant_value()))
-        return ir.Compare(f.op, expr)
+        return conj([*divisors_defined([expr]), ir.Compare(f.op, expr)])
 
     def num(self, e: S.NumExpr, b: Binding) -> Poly:
         if isinstance(e, S.Num):
@@ -149,16 +150,25 @@ class Grounder:
             elif e.op == "*":
                 result = result * arg
             elif not arg.is_constant():
-                raise UnsupportedFeature(
-                    "unsupported PDDL+ feature: division by a non-constant expression",
-                    e.pos,
-                    found=f"(/ ... {arg})",
-                )
+                result = result * self._reciprocal(arg, e)
             elif arg.constant_value() == 0:
                 raise InputError("division by zero", e.pos, found=f"(/ ... {arg})")
             else:
                 result = result.divide_by_constant(arg.constant_value())
         return result
+
+    def _reciprocal(self, den: Poly, e: S.BinOp) -> Poly:
+        """``1/den``: exact on every interval only while ``den`` is constant there, so a
+        divisor that a process or a durative action changes continuously is refused
+        (its quotient is not polynomial in time)."""
+        moving = sorted(f for f in den.variables() if fluent_head(f) in self.continuous_funcs)
+        if moving:
+            raise UnsupportedFeature(
+                "unsupported PDDL+ feature: division by a fluent that changes continuously",
+                e.pos,
+                found=f"(/ ... {den}) with {moving[0]} changed by a continuous effect",
+            )
+        return Poly.reciprocal(den)
 
     # -- effects --------------------------------------------------------------
     def effects(self, items: tuple[S.EffectItem, ...], b: Binding, rates: list) -> list:
@@ -194,6 +204,7 @@ class Grounder:
             raise UnsupportedFeature(
                 "unsupported PDDL+ feature: continuous effect inside 'when'", pos
             )
+        cond = conj([cond, *divisors_defined(written_exprs(effects, []))])
         return effects if cond == ir.TRUE else [ir.ConditionalEffect(cond, tuple(effects))]
 
     def _fluent(self, ref: S.FluentRef, b: Binding) -> str:
@@ -245,3 +256,31 @@ def changed_names(
         visit(op.effects)
     visit(timed)
     return preds, funcs
+
+
+def continuous_names(operators: list[S.Operator]) -> set[str]:
+    """Functions that some continuous effect changes."""
+    funcs: set[str] = set()
+
+    def visit(items: tuple[S.EffectItem, ...]) -> None:
+        for item in items:
+            if isinstance(item, S.ContinuousEffect):
+                funcs.add(item.fluent.name)
+            elif not isinstance(item, (S.Literal_, S.Assignment)):
+                visit(item.effects)
+
+    for op in operators:
+        visit(op.effects)
+    return funcs
+
+
+def fluent_head(fluent: str) -> str:
+    """The function or predicate name of a ground term: ``(angle l1 v)`` gives ``angle``."""
+    return fluent[1:-1].split(" ", 1)[0]
+
+
+def written_exprs(effects: list[ir.Effect], rates: list[ir.RateTerm]) -> list[Poly]:
+    """The values that unconditional effects and rates write (whose divisors must be
+    non-zero for the operator to apply)."""
+    out = [e.expr for e in effects if isinstance(e, ir.NumericEffect)]
+    return out + [r.rate for r in rates]

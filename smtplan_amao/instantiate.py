@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from . import ir
 from . import syntax as S
-from .ground import Grounder, UndefinedValue, ground_name
+from .ground import Grounder, UndefinedValue, fluent_head, ground_name, written_exprs
 from .prune import prune
 from .read_common import Context
+from .simplify import conj, divisors_defined
 from .timed_literals import compile_timed_facts
 
 
@@ -30,6 +31,7 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
                     op.pos,
                 )
                 continue
+            pre = conj([*divisors_defined(written_exprs(list(effects), rates)), pre])
             if op.kind == "process":
                 processes.append(ir.GroundProcess(name, pre, tuple(rates), effects))
             elif op.kind == "event":
@@ -39,7 +41,7 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
     ticks, timed_events = compile_timed_facts(g, problem, ctx)
     processes += ticks
     events += timed_events
-    init_true = {f for f in g.facts if _head(f) in g.dynamic_preds}
+    init_true = {f for f in g.facts if fluent_head(f) in g.dynamic_preds}
     ops, goal, _ = prune(
         actions + processes + events,
         g.condition(S.Connective("and", (problem.goal, *domain.goal_extras)), {}),
@@ -52,7 +54,7 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
     _warn_uninitialised(processes, g, ctx)
     atoms, fluents = _mentioned(actions + processes + events, goal)
     atoms |= init_true
-    fluents |= {f for f in g.values if _head(f) in g.dynamic_funcs}
+    fluents |= {f for f in g.values if fluent_head(f) in g.dynamic_funcs}
     return ir.Task(
         domain_name=domain.name,
         problem_name=problem.name,
@@ -60,14 +62,16 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
         atoms=tuple(sorted(atoms)),
         fluents=tuple(sorted(fluents)),
         init_true=frozenset(init_true),
-        init_values={f: v for f, v in sorted(g.values.items()) if _head(f) in g.dynamic_funcs},
+        init_values={
+            f: v for f, v in sorted(g.values.items()) if fluent_head(f) in g.dynamic_funcs
+        },
         actions=tuple(actions),
         processes=tuple(processes),
         events=tuple(events),
         goal=goal,
         metric=_metric(g, problem),
-        static_true=frozenset(f for f in g.facts if _head(f) not in g.dynamic_preds),
-        static_values={f: v for f, v in g.values.items() if _head(f) not in g.dynamic_funcs},
+        static_true=frozenset(f for f in g.facts if fluent_head(f) not in g.dynamic_preds),
+        static_values={f: v for f, v in g.values.items() if fluent_head(f) not in g.dynamic_funcs},
     )
 
 
@@ -80,10 +84,6 @@ def _warn_uninitialised(processes: list, g: Grounder, ctx: Context) -> None:
             "value: it is undefined until an effect assigns it",
             None,
         )
-
-
-def _head(name: str) -> str:
-    return name[1:-1].split(" ", 1)[0]
 
 
 def _metric(g: Grounder, problem: S.Problem) -> ir.Metric | None:

@@ -1,6 +1,8 @@
 """Exact multivariate polynomials with Fraction coefficients.
 
-Variables are ground fluent names (strings such as ``"(angle l1 v)"``).
+Variables are ground fluent names (strings such as ``"(angle l1 v)"``) or a
+:class:`Reciprocal`, the atom ``1/d`` of a non-constant divisor ``d``: a quotient
+``a / d`` is ``a * (1/d)``, so sums and products stay polynomial in these atoms.
 A monomial is a sorted tuple of ``(variable, exponent)`` pairs; the empty tuple is the
 constant monomial. Instances are immutable and hashable, so they can key caches.
 """
@@ -19,6 +21,34 @@ def _mul_monomials(a: Monomial, b: Monomial) -> Monomial:
     for var, exp in b:
         powers[var] = powers.get(var, 0) + exp
     return tuple(sorted(powers.items()))
+
+
+class Reciprocal(str):
+    """The atom ``1/den`` of a non-constant polynomial ``den``, a variable of its own.
+
+    A str so that monomials stay sorted tuples of names; its text ``1/(den)`` is
+    canonical because ``den`` is (equal texts mean equal divisors)."""
+
+    den: Poly
+
+    def __new__(cls, den: Poly) -> Reciprocal:
+        atom = super().__new__(cls, f"1/({den})")
+        atom.den = den
+        return atom
+
+    def __reduce__(self) -> tuple[type, tuple[Poly]]:
+        return (Reciprocal, (self.den,))
+
+
+def fluents_of(var: str) -> frozenset[str]:
+    """The fluents a variable reads: itself, or those of a reciprocal's divisor."""
+    return var.den.variables() if isinstance(var, Reciprocal) else frozenset((var,))
+
+
+def _invert(value: Any) -> Any:
+    if value == 0:
+        raise ZeroDivisionError("division by zero")
+    return 1 / value
 
 
 class Poly:
@@ -79,6 +109,16 @@ class Poly:
     def divide_by_constant(self, value: Fraction) -> Poly:
         return Poly({m: c / value for m, c in self.terms.items()})
 
+    @staticmethod
+    def reciprocal(den: Poly) -> Poly:
+        """``1/den`` for a non-constant ``den``, as ``(1/c) * Reciprocal(den/c)`` with
+        ``c`` the first coefficient, so that ``1/(2x)`` and ``1/x`` share one atom."""
+        lead = next(iter(den.terms.values()))
+        return Poly({((Reciprocal(den.divide_by_constant(lead)), 1),): 1 / lead})
+
+    def reciprocals(self) -> frozenset[Reciprocal]:
+        return frozenset(v for m in self.terms for v, _ in m if isinstance(v, Reciprocal))
+
     # -- inspection ---------------------------------------------------------
     def __eq__(self, other: object) -> bool:
         if isinstance(other, (int, Fraction)):
@@ -96,10 +136,15 @@ class Poly:
         return self.terms.get((), Fraction(0))
 
     def variables(self) -> frozenset[str]:
-        return frozenset(v for m in self.terms for v, _ in m)
+        """The fluents read (through a reciprocal, those of its divisor)."""
+        return frozenset(f for m in self.terms for v, _ in m for f in fluents_of(v))
 
     def degree(self) -> int:
-        return max((sum(e for _, e in m) for m in self.terms), default=0)
+        """Total degree; a reciprocal counts as nonlinear (degree 2) in its divisor."""
+        return max(
+            (sum(e * (2 if isinstance(v, Reciprocal) else 1) for v, e in m) for m in self.terms),
+            default=0,
+        )
 
     def is_linear(self) -> bool:
         return self.degree() <= 1
@@ -116,7 +161,10 @@ class Poly:
         for m, c in self.terms.items():
             term: Any = c
             for var, exp in m:
-                term = term * lookup(var) ** exp
+                if isinstance(var, Reciprocal):
+                    term = term * _invert(var.den.evaluate(lookup)) ** exp
+                else:
+                    term = term * lookup(var) ** exp
             total = total + term
         return total
 
@@ -126,11 +174,14 @@ class Poly:
         for m, c in self.terms.items():
             term = Poly.const(c)
             for var, exp in m:
-                term = term * (mapping[var] if var in mapping else Poly.var(var)) ** exp
+                term = term * _substituted(var, mapping) ** exp
             result = result + term
         return result
 
     def derivative(self, var: str) -> Poly:
+        """``d/dvar``; a divisor that depends on ``var`` is refused by the front end."""
+        if any(var in r.den.variables() for r in self.reciprocals()):
+            raise ValueError(f"derivative by {var} of a quotient that depends on it")
         terms: dict[Monomial, Fraction] = {}
         for m, c in self.terms.items():
             powers = dict(m)
@@ -161,6 +212,17 @@ class Poly:
             else:
                 parts.append("*".join([str(c), *factors]))
         return " + ".join(parts)
+
+
+def _substituted(var: str, mapping: Mapping[str, Poly]) -> Poly:
+    if var in mapping:
+        return mapping[var]
+    if isinstance(var, Reciprocal):
+        den = var.den.substitute(mapping)
+        if den.is_constant():
+            return Poly.const(_invert(den.constant_value()))
+        return Poly.reciprocal(den)
+    return Poly.var(var)
 
 
 def _lift(value: Poly | Fraction | int) -> Poly:

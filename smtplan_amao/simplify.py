@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from . import ir
+from .poly import Poly
 
 _NEGATED = {"<": ">=", "<=": ">", "=": "!=", "!=": "=", ">=": "<", ">": "<="}
 
@@ -55,3 +56,18 @@ def cond_names(cond: ir.Condition, atoms: bool = True) -> set[str]:
     if isinstance(cond, (ir.And, ir.Or)):
         return set().union(*(cond_names(c, atoms) for c in cond.items))
     return set()
+
+
+def divisors_defined(exprs: Iterable[Poly]) -> list[ir.Condition]:
+    """``d != 0`` for every divisor ``d`` of ``exprs``, inner divisors first.
+
+    A quotient by zero has no value, and a condition reading a value that does not
+    exist is false (as for an undefined fluent): these guards come first in the
+    conjunction so that an evaluator never divides by zero."""
+    out: list[ir.Condition] = []
+    for expr in exprs:
+        for atom in sorted(expr.reciprocals()):
+            for guard in [*divisors_defined([atom.den]), ir.Compare("!=", atom.den)]:
+                if guard not in out:
+                    out.append(guard)
+    return out

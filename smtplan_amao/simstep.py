@@ -133,7 +133,10 @@ def _candidates(task: ir.Task, state: State, traj: dict[str, UPoly], horizon: Nu
     for expr in exprs:
         if not expr.variables() & moving:
             continue
-        path = along(expr, traj, state.values)
+        try:
+            path = along(expr, traj, state.values)
+        except ZeroDivisionError:  # its guard (divisor != 0) is false on the whole interval
+            continue
         found.extend(roots_in(path.coeffs, 0, horizon))
     return _sort_distinct(found)
 

@@ -204,6 +204,8 @@ def simulate(
         failure = None
     except UndefinedFluent as exc:
         failure = run.fail("undefined", exc.message).failure
+    except ZeroDivisionError:  # PDDL: a quotient by zero has no value
+        failure = run.fail("undefined", "an expression divides by zero").failure
     except _Stop as stop:
         failure = stop.failure
     return ValidationReport(plan, run.trace, run.state, failure, end)

@@ -223,14 +223,35 @@ def test_forall_when_imply_and_equality_are_grounded(write):
     assert action.effects == (ir.BoolEffect("(q l1 h)", True),)  # (p l2) is false
 
 
-def test_division_by_fluent_is_named_as_unsupported(write):
-    body = """(:action a :parameters (?l - link) :precondition (p ?l)
-      :effect (assign (angle ?l h) (/ 1 (angle ?l h))))"""
-    with pytest.raises(UnsupportedFeature, match="division by a non-constant expression"):
-        load_task(
-            write("d.pddl", DOMAIN.format(body=body)),
-            write("p.pddl", PROBLEM.format(goal="(p l1)")),
-        )
+def test_division_by_a_fluent_is_a_reciprocal_guarded_by_a_non_zero_divisor(write):
+    body = """(:action a :parameters (?l - link ?x - plane) :precondition (p ?l)
+      :effect (assign (angle ?l ?x) (/ 1 (* 2 (angle ?l ?x)))))"""
+    task = load_task(
+        write("d.pddl", DOMAIN.format(body=body)), write("p.pddl", PROBLEM.format(goal="(p l1)"))
+    )
+    angle = Poly.var("(angle l1 v)")
+    action = task.action("(a l1 v)")
+    assert action.precondition == ir.Compare("!=", angle)  # (p l1) is static and true
+    (effect,) = action.effects
+    assert effect.expr == Poly.reciprocal(angle) * Fraction(1, 2)
+
+
+def test_division_by_a_continuously_changed_fluent_is_named_with_its_position(write):
+    body = (
+        GOOD_PROCESS
+        + """
+    (:action a :parameters (?l - link ?x - plane) :precondition (> (/ 1 (angle ?l ?x)) 2)
+      :effect (q ?l h))"""
+    )
+    domain = write("d.pddl", DOMAIN.format(body=body))
+    with pytest.raises(UnsupportedFeature) as info:
+        load_task(domain, write("p.pddl", PROBLEM.format(goal="(q l1 h)")))
+    text = str(info.value)
+    assert text.startswith(
+        f"{domain}:9:68: error: unsupported PDDL+ feature: division by a fluent that changes"
+    ), text
+    assert "(angle l1 h) changed by a continuous effect" in text
+    assert info.value.exit_code == ExitCode.UNSUPPORTED
 
 
 def test_trailing_close_paren_is_a_warning(write):

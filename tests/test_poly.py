@@ -1,0 +1,51 @@
+"""Exact polynomials and the reciprocal atom of a non-constant divisor."""
+
+from __future__ import annotations
+
+import pickle
+from fractions import Fraction
+
+import pytest
+
+from smtplan_amao.poly import Poly, Reciprocal
+
+X, Y = Poly.var("(x)"), Poly.var("(y)")
+
+
+def test_a_reciprocal_is_shared_by_divisors_that_differ_by_a_constant_factor() -> None:
+    assert Poly.reciprocal(X * 2) == Poly.reciprocal(X) * Fraction(1, 2)
+    assert Poly.reciprocal(X + Y) != Poly.reciprocal(X)
+
+
+def test_a_quotient_is_evaluated_exactly_and_reads_its_divisors_fluents() -> None:
+    quotient = Y * Poly.reciprocal(X * X + 1)
+    assert quotient.evaluate({"(x)": Fraction(1, 2), "(y)": Fraction(3)}) == Fraction(12, 5)
+    assert quotient.variables() == {"(x)", "(y)"}
+    assert not quotient.is_linear() and not Poly.reciprocal(X).is_linear()
+
+
+def test_division_by_zero_has_no_value() -> None:
+    with pytest.raises(ZeroDivisionError):
+        Poly.reciprocal(X - 1).evaluate({"(x)": Fraction(1)})
+
+
+def test_substitution_reaches_inside_a_divisor() -> None:
+    quotient = Y * Poly.reciprocal(X)
+    assert quotient.substitute({"(x)": Poly.const(4)}) == Y * Fraction(1, 4)
+    assert quotient.substitute({"(x)": Y + 1}) == Y * Poly.reciprocal(Y + 1)
+
+
+def test_the_derivative_by_a_fluent_of_a_divisor_is_refused() -> None:
+    quotient = Y * Poly.reciprocal(X)
+    assert quotient.derivative("(y)") == Poly.reciprocal(X)
+    with pytest.raises(ValueError, match="quotient that depends on it"):
+        quotient.derivative("(x)")
+
+
+def test_a_reciprocal_survives_pickling_for_worker_processes() -> None:
+    quotient = Y * Poly.reciprocal(X + 2)
+    again = pickle.loads(pickle.dumps(quotient))
+    assert again == quotient
+    ((atom,), (original,)) = again.reciprocals(), quotient.reciprocals()
+    assert isinstance(atom, Reciprocal)
+    assert atom.den == original.den == (X + 2).divide_by_constant(Fraction(2))
