@@ -6,6 +6,8 @@ import pickle
 from fractions import Fraction
 
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from smtplan_amao.poly import Poly, Reciprocal
 
@@ -49,3 +51,19 @@ def test_a_reciprocal_survives_pickling_for_worker_processes() -> None:
     ((atom,), (original,)) = again.reciprocals(), quotient.reciprocals()
     assert isinstance(atom, Reciprocal)
     assert atom.den == original.den == (X + 2).divide_by_constant(Fraction(2))
+
+
+_VALUES = st.fractions(min_value=-20, max_value=20, max_denominator=7)
+
+
+@settings(max_examples=60, deadline=None)
+@given(a=_VALUES, b=_VALUES, c=_VALUES, y=_VALUES, x=_VALUES)
+def test_a_quotient_agrees_with_fraction_division(a, b, c, y, x) -> None:
+    den = X * b + Y * c + a
+    assume(den.evaluate({"(x)": x, "(y)": y}) != 0 and not den.is_constant())
+    quotient = (X * Y + 1) * Poly.reciprocal(den)
+    values = {"(x)": x, "(y)": y}
+    assert quotient.evaluate(values) == (x * y + 1) / (b * x + c * y + a)
+    assert quotient.substitute({"(x)": Poly.const(x)}).evaluate({"(y)": y}) == quotient.evaluate(
+        values
+    )
