@@ -20,7 +20,7 @@ from . import ir
 from .evaluate import compare_holds
 from .poly import Poly
 from .roots import exact_sign
-from .simplify import conj, disj, negate
+from .simplify import map_compares
 
 Op = ir.GroundAction | ir.GroundProcess | ir.GroundEvent
 Values = dict[str, Poly]
@@ -127,23 +127,19 @@ def _fold_effects(effects: tuple[ir.Effect, ...], values: Values) -> tuple[ir.Ef
 
 def fold_condition(c: ir.Condition, values: Values) -> ir.Condition:
     """``c`` with the fluents of ``values`` replaced and the decided comparisons folded."""
-    if isinstance(c, ir.Compare):
-        if not c.expr.variables() & values.keys():
-            return c
+
+    def rewrite(cmp: ir.Compare) -> ir.Condition:
+        if not cmp.expr.variables() & values.keys():
+            return cmp
         try:
-            expr = c.expr.substitute(values)
+            expr = cmp.expr.substitute(values)
         except ZeroDivisionError:
             return ir.FALSE  # a comparison on a quotient by zero is false
         if not expr.is_constant():
-            return ir.Compare(c.op, expr)
-        return ir.Truth(compare_holds(c.op, exact_sign(expr.constant_value())))
-    if isinstance(c, ir.Not):
-        return negate(fold_condition(c.item, values))
-    if isinstance(c, ir.And):
-        return conj(fold_condition(i, values) for i in c.items)
-    if isinstance(c, ir.Or):
-        return disj(fold_condition(i, values) for i in c.items)
-    return c
+            return ir.Compare(cmp.op, expr)
+        return ir.Truth(compare_holds(cmp.op, exact_sign(expr.constant_value())))
+
+    return map_compares(c, rewrite)
 
 
 def _poly(p: Poly, values: Values) -> Poly:

@@ -19,7 +19,7 @@ from dataclasses import replace
 
 from . import ir
 from .read_common import Context
-from .simplify import cond_names, conj, disj, negate
+from .simplify import cond_names, map_compares
 
 Op = ir.GroundAction | ir.GroundProcess | ir.GroundEvent
 
@@ -39,15 +39,7 @@ def prune(
 
 def fold(c: ir.Condition, undefined: frozenset[str]) -> ir.Condition:
     """``c`` with every comparison on an undefined fluent replaced by false."""
-    if isinstance(c, ir.Compare):
-        return ir.FALSE if c.expr.variables() & undefined else c
-    if isinstance(c, ir.Not):
-        return negate(fold(c.item, undefined))
-    if isinstance(c, ir.And):
-        return conj(fold(i, undefined) for i in c.items)
-    if isinstance(c, ir.Or):
-        return disj(fold(i, undefined) for i in c.items)
-    return c
+    return map_compares(c, lambda cmp: ir.FALSE if cmp.expr.variables() & undefined else cmp)
 
 
 def _never_defined(ops: list[Op], candidates: set[str]) -> frozenset[str]:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from . import ir
 from .poly import Poly
@@ -71,3 +71,16 @@ def divisors_defined(exprs: Iterable[Poly]) -> list[ir.Condition]:
                 if guard not in out:
                     out.append(guard)
     return out
+
+
+def map_compares(c: ir.Condition, rewrite: Callable[[ir.Compare], ir.Condition]) -> ir.Condition:
+    """``c`` with every comparison rewritten, the connectives simplified again."""
+    if isinstance(c, ir.Compare):
+        return rewrite(c)
+    if isinstance(c, ir.Not):
+        return negate(map_compares(c.item, rewrite))
+    if isinstance(c, ir.And):
+        return conj(map_compares(i, rewrite) for i in c.items)
+    if isinstance(c, ir.Or):
+        return disj(map_compares(i, rewrite) for i in c.items)
+    return c
