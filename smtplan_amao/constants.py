@@ -2,7 +2,7 @@
 
 Grounding folds the functions that no effect of the domain writes. Some fluents are
 written, but never changed: every ground write that is left assigns the value the
-fluent already has (a reset to its initial value), or adds zero, and no rate moves it.
+fluent already has (a reset to its initial value), and no rate moves it.
 The paper's Modified MCUA files are such a case: the process that accelerates gravity
 needs a predicate that nothing makes true, so each ``(speed-g ?l)`` stays at its initial
 0 and is only ever reset to 0. Such a fluent is a constant: folding it turns products
@@ -46,12 +46,10 @@ def _unchanging(task: ir.Task) -> dict[str, Fraction]:
 
 
 def _keeps(e: ir.NumericEffect, value: Fraction) -> bool:
-    """Whether the write leaves a fluent of this value unchanged."""
-    if not e.expr.is_constant():
-        return False
-    rhs = e.expr.constant_value()
-    neutral = {"assign": value, "increase": 0, "decrease": 0, "scale-up": 1, "scale-down": 1}
-    return rhs == neutral[e.op]
+    """Whether the write assigns the value the fluent has. Only assignments count: two
+    assignments of one value at once are no conflict, so dropping them changes no
+    verdict, whereas an assignment beside an ``increase`` by 0 is a conflict."""
+    return e.op == "assign" and e.expr.is_constant() and e.expr.constant_value() == value
 
 
 def _numeric(effects: tuple[ir.Effect, ...]) -> list[ir.NumericEffect]:

@@ -24,7 +24,7 @@ def _task():
 
 def test_resets_to_the_initial_value_and_copies_of_constants_are_folded() -> None:
     task = _task()
-    assert task.fluents == ("(x)",)
+    assert task.fluents == ("(bias)", "(x)")  # (bias) is increased, by 0 but increased
     assert {f: task.static_values[f] for f in ("(drift)", "(shadow)", "(gain)")} == {
         "(drift)": 0,
         "(shadow)": 0,  # copies (drift), so constant only once (drift) is folded
@@ -37,7 +37,8 @@ def test_resets_to_the_initial_value_and_copies_of_constants_are_folded() -> Non
 
 def test_operators_decided_false_by_a_constant_are_dropped() -> None:
     task = _task()
-    assert {a.name for a in task.actions} == {"(switch-on)", "(switch-off)"}  # 1/(gain): 1/0
+    names = {a.name for a in task.actions}
+    assert names == {"(switch-on)", "(switch-off)", "(wobble)"}  # tune divides by (gain) = 0
     assert [e.name for e in task.events] == ["(settle)"]  # (never) needs (drift) > 0
     (settle,) = task.events
     assert settle.effects == ()  # both resets write the value they find
