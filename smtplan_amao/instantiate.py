@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from . import ir
 from . import syntax as S
-from .constants import fold_constants
 from .ground import Grounder, UndefinedValue, fluent_head, ground_name, written_exprs
 from .prune import prune
 from .read_common import Context
@@ -56,7 +55,7 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
     atoms, fluents = _mentioned(actions + processes + events, goal)
     atoms |= init_true
     fluents |= {f for f in g.values if fluent_head(f) in g.dynamic_funcs}
-    task = ir.Task(
+    return ir.Task(
         domain_name=domain.name,
         problem_name=problem.name,
         requirements=tuple(sorted(set(domain.requirements) | set(problem.requirements))),
@@ -74,7 +73,6 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
         static_true=frozenset(f for f in g.facts if fluent_head(f) not in g.dynamic_preds),
         static_values={f: v for f, v in g.values.items() if fluent_head(f) not in g.dynamic_funcs},
     )
-    return fold_constants(task)
 
 
 def _warn_uninitialised(processes: list, g: Grounder, ctx: Context) -> None:

@@ -1,4 +1,4 @@
-"""The front end as an explicit pipeline of timed passes: read, parse, ground.
+"""The front end as an explicit pipeline of timed passes: read, parse, ground, fold.
 
 Later passes (encode, solve, decode, validate, write) time themselves with the same
 :func:`timed` helper so that ``-v`` can print one line per pass.
@@ -12,6 +12,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from . import ir
+from .constants import fold_constants
 from .errors import InputError, Position
 from .instantiate import instantiate
 from .read_common import Context, Warning_
@@ -63,6 +64,8 @@ def load_task(
     domain, problem, ctx = parse_files(domain_path, problem_path, timings)
     with timed(timings, "ground"):
         task = instantiate(domain, problem, Context(("grounding",), ctx.warnings))
+    with timed(timings, "fold"):
+        task = fold_constants(task)
     if warnings is not None:
         warnings.extend(ctx.warnings)
     return task
