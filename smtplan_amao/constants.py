@@ -38,7 +38,7 @@ def fold_constants(task: ir.Task) -> ir.Task:
 def _unchanging(task: ir.Task) -> dict[str, Fraction]:
     moved = {r.fluent for p in task.processes for r in p.rates}
     candidates = {f: v for f, v in task.init_values.items() if f not in moved}
-    for op in (*task.actions, *task.processes, *task.events):
+    for op in _ops(task):
         for e in _numeric(op.effects):
             if e.fluent in candidates and not _keeps(e, candidates[e.fluent]):
                 del candidates[e.fluent]

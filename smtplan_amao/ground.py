@@ -9,6 +9,7 @@ from itertools import product
 from . import ir
 from . import syntax as S
 from .errors import InputError, UnsupportedFeature
+from .evaluate import compare_holds
 from .poly import Poly
 from .read_common import supertypes
 from .simplify import conj, disj, divisors_defined, negate
@@ -120,7 +121,7 @@ class Grounder:
         except _Undefined:
             return ir.FALSE  # a comparison on an undefined value is false
         if expr.is_constant():
-            return ir.Truth(_compare(f.op, expr.constant_value()))
+            return ir.Truth(compare_holds(f.op, expr.constant_value()))
         return conj([*divisors_defined([expr]), ir.Compare(f.op, expr)])
 
     def num(self, e: S.NumExpr, b: Binding) -> Poly:
@@ -217,17 +218,6 @@ class Grounder:
             raise UndefinedValue(exc.args[0]) from None
 
 
-def _compare(op: str, value: Fraction) -> bool:
-    return {
-        "<": value < 0,
-        "<=": value <= 0,
-        "=": value == 0,
-        ">=": value >= 0,
-        ">": value > 0,
-        "!=": value != 0,
-    }[op]
-
-
 def _static_conjuncts(pre: S.Formula, dynamic: set[str]) -> list[S.PredRef]:
     if isinstance(pre, S.PredRef):
         return [] if pre.name in dynamic else [pre]
@@ -240,38 +230,31 @@ def changed_names(
     operators: list[S.Operator], timed: tuple[S.EffectItem, ...] = ()
 ) -> tuple[set[str], set[str]]:
     """Predicates and functions that some effect changes (the rest are static)."""
-    preds: set[str] = set()
-    funcs: set[str] = set()
-
-    def visit(items: tuple[S.EffectItem, ...]) -> None:
-        for item in items:
-            if isinstance(item, S.Literal_):
-                preds.add(item.atom.name)
-            elif isinstance(item, (S.Assignment, S.ContinuousEffect)):
-                funcs.add(item.fluent.name)
-            else:
-                visit(item.effects)
-
-    for op in operators:
-        visit(op.effects)
-    visit(timed)
+    items = [*leaf_effects(timed), *(i for op in operators for i in leaf_effects(op.effects))]
+    preds = {i.atom.name for i in items if isinstance(i, S.Literal_)}
+    funcs = {i.fluent.name for i in items if not isinstance(i, S.Literal_)}
     return preds, funcs
 
 
 def continuous_names(operators: list[S.Operator]) -> set[str]:
     """Functions that some continuous effect changes."""
-    funcs: set[str] = set()
+    return {
+        i.fluent.name
+        for op in operators
+        for i in leaf_effects(op.effects)
+        if isinstance(i, S.ContinuousEffect)
+    }
 
-    def visit(items: tuple[S.EffectItem, ...]) -> None:
-        for item in items:
-            if isinstance(item, S.ContinuousEffect):
-                funcs.add(item.fluent.name)
-            elif not isinstance(item, (S.Literal_, S.Assignment)):
-                visit(item.effects)
 
-    for op in operators:
-        visit(op.effects)
-    return funcs
+def leaf_effects(
+    items: tuple[S.EffectItem, ...],
+) -> Iterator[S.Literal_ | S.Assignment | S.ContinuousEffect]:
+    """The literals, assignments and continuous effects, through ``when`` and ``forall``."""
+    for item in items:
+        if isinstance(item, (S.Literal_, S.Assignment, S.ContinuousEffect)):
+            yield item
+        else:
+            yield from leaf_effects(item.effects)
 
 
 def fluent_head(fluent: str) -> str:
