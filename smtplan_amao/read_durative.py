@@ -32,6 +32,7 @@ from .read_common import (
     read_typed_list,
 )
 from .read_constraint import Invariant, build, fresh_name
+from .read_durative_when import TimedWhen, compile_whens, conjuncts, read_when, timed_slot, words
 from .read_formula import Scope, read_condition
 from .sexp import SAtom, SExpr, SList
 
@@ -49,6 +50,7 @@ class Parts:
     start_effects: list[SExpr] = field(default_factory=list)
     end_effects: list[SExpr] = field(default_factory=list)
     flows: list[SExpr] = field(default_factory=list)
+    whens: list[TimedWhen] = field(default_factory=list)
     durations: list[tuple[str, SExpr]] = field(default_factory=list)  # (op, bound)
 
 
@@ -84,6 +86,9 @@ def compile_durative(
     running, clock = _declare(domain, name, tuple(typed), lst)
     run, clk = build(lst, running, *args), build(lst, clock, *args)
     _store_changing_bounds(domain, name, tuple(typed), args, parts, changing, lst)
+    start, end = compile_whens(domain, name, tuple(typed), args, parts.whens, dctx)
+    parts.start_effects += start
+    parts.end_effects += end
     ops = _operators(name, params, run, clk, parts, lst, dctx)
     scope = Scope(domain, {**domain.constants}).with_params(typed, dctx)
     idle = read_condition(build(lst, "not", run), dctx, scope)
@@ -116,7 +121,7 @@ def _store_changing_bounds(domain: S.Domain, name: str, params: tuple[S.Param, .
     fresh fluent gets its value there, and the end and the flows read that fluent."""
     kept = []
     for op, bound in parts.durations:
-        if _words(bound) & changing:  # a 0-ary function may be written bare
+        if words(bound) & changing:  # a 0-ary function may be written bare
             label = {"=": "duration", "<=": "max-duration", ">=": "min-duration"}[op]
             fn = fresh_name(f"{name}@{label}", set(domain.functions) | set(domain.predicates))
             domain.functions[fn] = S.Signature(fn, params, lst.pos)
@@ -176,23 +181,13 @@ def _durations(node: SExpr, ctx: Context, parts: Parts, when: str = "") -> None:
     parts.durations.append((head, lst.items[2]))
 
 
-def _conjuncts(node: SExpr, ctx: Context, what: str) -> list[SList]:
-    """The parts of nested ``(and ...)`` lists (an empty list has none)."""
-    lst = expect_list(node, ctx, what)
-    if not lst.items:
-        return []
-    if head_of(lst) != "and":
-        return [lst]
-    return [part for item in lst.items[1:] for part in _conjuncts(item, ctx, what)]
-
-
 def _conditions(node: SExpr, ctx: Context, parts: Parts) -> None:
-    for lst in _conjuncts(node, ctx, "a condition such as (at start (p))"):
+    for lst in conjuncts(node, ctx, "a condition such as (at start (p))"):
         _condition(lst, ctx, parts)
 
 
 def _condition(lst: SList, ctx: Context, parts: Parts) -> None:
-    slot = _timed(lst, {("at", "start"): parts.at_start, ("at", "end"): parts.at_end,
+    slot = timed_slot(lst, {("at", "start"): parts.at_start, ("at", "end"): parts.at_end,
                         ("over", "all"): parts.over_all})  # fmt: skip
     if slot is None:
         raise ctx.error(
@@ -202,16 +197,16 @@ def _condition(lst: SList, ctx: Context, parts: Parts) -> None:
 
 
 def _effects(node: SExpr, ctx: Context, parts: Parts) -> None:
-    for lst in _conjuncts(node, ctx, "an effect such as (at end (p))"):
+    for lst in conjuncts(node, ctx, "an effect such as (at end (p))"):
         _effect(lst, ctx, parts)
 
 
 def _effect(lst: SList, ctx: Context, parts: Parts) -> None:
     head = head_of(lst)
-    slot = _timed(lst, {("at", "start"): parts.start_effects, ("at", "end"): parts.end_effects})
+    slot = timed_slot(lst, {("at", "start"): parts.start_effects, ("at", "end"): parts.end_effects})
     if slot is not None:
         slot.append(lst.items[2])
-    elif head in ("increase", "decrease") and "#t" in _words(lst):
+    elif head in ("increase", "decrease") and "#t" in words(lst):
         parts.flows.append(lst)
     elif head == "forall" and len(lst.items) == 3:
         inner = Parts()
@@ -223,19 +218,16 @@ def _effect(lst: SList, ctx: Context, parts: Parts) -> None:
         ):
             if theirs:
                 mine.append(build(lst, "forall", lst.items[1], build(lst, "and", *theirs)))
+        for when in inner.whens:
+            when.scopes = (expect_list(lst.items[1], ctx, "a variable list"), *when.scopes)
+            parts.whens.append(when)
     elif head == "when":
-        raise ctx.unsupported("conditional effects of durative actions", lst)
+        parts.whens.append(read_when(lst, ctx))
     else:
         raise ctx.error(
             "expected a timed effect", lst,
             expected="(at start e), (at end e) or (increase|decrease f (* #t e))",
         )  # fmt: skip
-
-
-def _timed(lst: SList, slots: dict) -> list | None:
-    if len(lst.items) != 3:
-        return None
-    return slots.get((head_of(lst), _word(lst.items[1])))
 
 
 def _sub(nodes: list[SExpr], mapping: dict[str, SExpr], ctx: Context) -> list[SExpr]:
@@ -257,12 +249,6 @@ def _replace(node: SExpr, mapping: dict[str, SExpr], ctx: Context) -> SExpr:
 
 def _word(node: SExpr) -> str:
     return node.text if isinstance(node, SAtom) else ""
-
-
-def _words(node: SExpr) -> set[str]:
-    if isinstance(node, SAtom):
-        return {node.text}
-    return {w for item in node.items for w in _words(item)}
 
 
 def _assigned(node: SExpr) -> set[str]:
