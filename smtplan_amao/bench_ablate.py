@@ -23,8 +23,11 @@ def preset_of(planner: str) -> str:
 
 
 def switches(preset: str) -> dict[str, Any]:
+    """The switches of a preset; of a portfolio ``A,B``, those of each member."""
     from .encoding_config import get_preset
 
+    if "," in preset:
+        return {"portfolio": {name: switches(name) for name in preset.split(",")}}
     values = asdict(get_preset(preset))
     return {k: v for k, v in values.items() if k not in ("name", "description")}
 

@@ -86,7 +86,8 @@ def check_planner(spec: PlannerSpec) -> str | None:
     if spec.kind == "smtplan":
         from .encoding_config import presets
 
-        return None if spec.config in presets() else f"unknown encoding preset {spec.config!r}"
+        unknown = [name for name in spec.config.split(",") if name not in presets()]
+        return f"unknown encoding preset {unknown[0]!r}" if unknown else None
     return None
 
 

@@ -140,6 +140,11 @@ def outcome_json(out: Outcome) -> dict[str, Any]:
 
 def _message(out: Outcome, bound_max: int) -> str:
     if out.status == "no-plan-in-bound":
+        checked = [r.bound for r in out.records]
+        if checked != list(range(bound_max + 1)) and checked:  # --step, a stride, a minimum
+            shown = ", ".join(map(str, checked if len(checked) < 6 else checked[:3]))
+            more = "" if len(checked) < 6 else f", ..., {checked[-1]}"
+            return f"no plan at the bounds checked ({shown}{more})"
         return f"no plan with at most {bound_max} happenings"
     if out.status == "out-of-time":
         return "out of time" + (f" ({out.reason})" if out.reason else "")

@@ -43,6 +43,8 @@ class EncodingConfig:
     wrap_in_interval: bool = True  # an interval may carry one wrap of each wrap fluent
     settle_rounds: int = 0  # re-settlings after Boolean process effects that steer activity
     settle_on_rejection: bool = True  # ... 1 from bound 0 on once the validator rejects a model
+    bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
+    bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
 
     @property
     def separation(self) -> Fraction:
@@ -56,6 +58,11 @@ class EncodingConfig:
             raise InputError("cascade_depth must be at least 1")
         if self.restart_scale < 0:
             raise InputError("restart_scale must not be negative")
+        if not 0 <= self.bound_offset < self.bound_stride:
+            raise InputError(
+                "bound_offset must be at least 0 and below bound_stride",
+                found=f"bound_offset = {self.bound_offset}, bound_stride = {self.bound_stride}",
+            )
         if self.settle_rounds < 0:
             raise InputError("settle_rounds must not be negative")
         if self.restarts not in ("off", "nonlinear", "always"):

@@ -68,7 +68,8 @@ def plan_task(
     dropped (a process that chatters or an event that livelocks off the goal's path)
     made the validator reject every model, the search starts again with all of it."""
     began = time.time()
-    search = Search(backend, bounds, emit_dir, optimize, on_bound, measure)
+    share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
+    search = Search(backend, share, emit_dir, optimize, on_bound, measure)
     try:
         return _plan_task(task, config, search, time_limit)
     except RejectedModel as exc:

@@ -11,6 +11,7 @@ but a per-process CPU limit (``RLIMIT_CPU``, inherited) binds each member on its
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import os
 import queue as queue_module
@@ -84,6 +85,14 @@ def _member(results: Any, k: int, run: Run, config: EncodingConfig) -> None:
         results.put((k, "error", (f"{type(exc).__name__}: {exc}", ExitCode.INTERNAL_ERROR)))
 
 
+def _cover_every_bound(configs: list[EncodingConfig], outcomes: dict[int, Outcome]) -> bool:
+    """Do the members that answered "no plan" together check every bound? A member with
+    ``bound_stride`` s and ``bound_offset`` o checks the bounds congruent to o modulo s."""
+    done = [configs[k] for k, out in outcomes.items() if out.status == "no-plan-in-bound"]
+    period = math.lcm(*(c.bound_stride for c in configs))
+    return all(any(r % c.bound_stride == c.bound_offset for c in done) for r in range(period))
+
+
 def _note_deaths(members: list[Any], answers: dict[int, tuple[str, Any]]) -> None:
     for k, member in enumerate(members):
         if k not in answers and not member.is_alive() and member.exitcode is not None:
@@ -95,8 +104,16 @@ def _decide(
     configs: list[EncodingConfig], answers: dict[int, tuple[str, Any]]
 ) -> tuple[str, Outcome]:
     outcomes = {k: v for k, (kind, v) in answers.items() if kind == "outcome"}
+    # "no plan" from a share of the bounds says nothing about the bounds of the others
+    if outcomes and not _cover_every_bound(configs, outcomes):
+        outcomes = {k: v for k, v in outcomes.items() if v.status != "no-plan-in-bound"}
+        if not outcomes:
+            return configs[0].name, Outcome("out-of-time", reason="no member checked every bound")
     if outcomes:
         k = min(outcomes, key=lambda n: (RANK.get(outcomes[n].status, 9), n))
+        if outcomes[k].status == "no-plan-in-bound":  # every share's bounds, in order
+            records = [r for out in outcomes.values() for r in out.records]
+            outcomes[k].records = sorted(records, key=lambda r: r.bound)
         return configs[k].name, outcomes[k]
     message, code = answers[min(answers)][1]
     raise MemberFailed(message, code)

@@ -395,3 +395,15 @@ def test_report_renames_a_planner_across_studies(tmp_path: Path) -> None:
     assert main(["report", *files, "--rename", "smtplan:old=smtplan:new", "--out", str(out)]) == 0
     text = (out / "report.md").read_text()
     assert "| `smtplan:new` | 2 |" in text and "smtplan:old" not in text
+
+
+def test_a_portfolio_of_presets_is_a_planner_with_each_members_switches() -> None:
+    from smtplan_amao.bench_ablate import switches
+    from smtplan_amao.bench_runs import check_planner
+
+    assert check_planner(parse_planner("smtplan:bounds-even,bounds-odd")) is None
+    assert "nosuch" in check_planner(parse_planner("smtplan:default,nosuch"))
+    members = switches("bounds-even,bounds-odd")["portfolio"]
+    assert (
+        members["bounds-odd"]["bound_offset"] == 1 and members["bounds-even"]["bound_offset"] == 0
+    )

@@ -93,3 +93,62 @@ def test_a_member_that_dies_is_an_internal_error() -> None:
     with pytest.raises(portfolio.MemberFailed, match="died") as info:
         portfolio.plan_portfolio(_configs(), run)
     assert info.value.exit_code == ExitCode.INTERNAL_ERROR
+
+
+def _shares() -> list[EncodingConfig]:
+    return [get_preset("bounds-even"), get_preset("bounds-odd")]
+
+
+def _no_plan(*bounds: int) -> Outcome:
+    from smtplan_amao.deepen import BoundRecord
+
+    return Outcome("no-plan-in-bound", records=[BoundRecord(b, "unsat", 0, 0) for b in bounds])
+
+
+@pytest.mark.usefixtures("two_cores")
+def test_no_plan_from_one_share_of_the_bounds_is_not_no_plan() -> None:
+    def run(config: EncodingConfig) -> Outcome:
+        return _no_plan(1, 3) if config.bound_offset else Outcome("out-of-time")
+
+    assert portfolio.plan_portfolio(_shares(), run)[1].status == "out-of-time"
+
+
+@pytest.mark.usefixtures("two_cores")
+def test_no_plan_from_every_share_is_no_plan_at_every_bound() -> None:
+    def run(config: EncodingConfig) -> Outcome:
+        return _no_plan(1, 3) if config.bound_offset else _no_plan(0, 2)
+
+    out = portfolio.plan_portfolio(_shares(), run)[1]
+    assert out.status == "no-plan-in-bound"
+    assert [r.bound for r in out.records] == [0, 1, 2, 3]
+
+
+def test_a_share_checks_its_bounds_only() -> None:
+    from smtplan_amao.planner import plan_task
+
+    task = load_task(DOMAIN, PROBLEM)
+    out = plan_task(task, get_preset("bounds-odd"), bounds=range(0, 8))
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    assert [r.bound for r in out.records] == list(range(1, out.bound + 1, 2))
+
+
+def test_a_share_needs_an_offset_below_its_stride() -> None:
+    with pytest.raises(InputError, match="bound_offset"):
+        EncodingConfig(bound_stride=2, bound_offset=2)
+
+
+def test_the_two_shares_plan_together(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("a portfolio of two needs two cores")
+    plan_file = tmp_path / "p.plan"
+    args = ["plan", DOMAIN, PROBLEM, "--encoding", "bounds-even,bounds-odd"]
+    assert main([*args, "--plan-file", str(plan_file)]) == ExitCode.OK
+    assert validate(load_task(DOMAIN, PROBLEM), read_plan(plan_file)).valid
+
+
+def test_no_plan_at_skipped_bounds_names_the_bounds_checked(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    args = ["plan", DOMAIN, PROBLEM, "--bound-max", "1", "--encoding", "bounds-even"]
+    assert main(args) == ExitCode.NO_PLAN_IN_BOUND  # bound 0 only: the start is no goal
+    assert "no plan at the bounds checked (0)" in capsys.readouterr().err
