@@ -41,7 +41,15 @@ class Grounder:
             domain.operators, tuple(t.effect for t in problem.timed_facts)
         )
         self.continuous_funcs = continuous_names(domain.operators)
+        self.expanded: dict[str, ir.Condition] = {}  # ground derived atom -> its ground body
         self.objects = {**domain.constants, **problem.objects}
+        for fact in problem.init_facts:
+            if fact.name in domain.derived:
+                raise InputError(
+                    f"the derived predicate '{fact.name}' in :init",
+                    fact.pos,
+                    expected="initial facts of basic predicates (a derived one follows from them)",
+                )
         self.facts = {ground_name(f.name, f.args) for f in problem.init_facts}
         self.values = {
             ground_name(v.fluent.name, v.fluent.args): v.value for v in problem.init_values
@@ -62,7 +70,7 @@ class Grounder:
 
     def bindings(self, params: tuple[S.Param, ...], pre: S.Formula) -> Iterator[Binding]:
         """All bindings, pruned early by the static atoms of the precondition."""
-        checks = _static_conjuncts(pre, self.dynamic_preds)
+        checks = _static_conjuncts(pre, self.dynamic_preds | set(self.domain.derived))
         domains = [self.objects_of(p.types) for p in params]
         yield from self._extend({}, params, domains, checks)
 
@@ -88,6 +96,8 @@ class Grounder:
             return ir.Truth(f.value)
         if isinstance(f, S.PredRef):
             name = bound_name(f, b)
+            if f.name in self.domain.derived:
+                return self._derived(f, name, b)
             if f.name in self.dynamic_preds:
                 return ir.Atom(name)
             return ir.Truth(name in self.facts)
@@ -104,6 +114,16 @@ class Grounder:
             ]
             return conj(parts) if f.quantifier == "forall" else disj(parts)
         return self._connective(f, b)
+
+    def _derived(self, f: S.PredRef, name: str, b: Binding) -> ir.Condition:
+        """A derived atom is its rule's body, grounded once per atom (no recursion:
+        :func:`smtplan_amao.read_derived.check_derived`)."""
+        if name not in self.expanded:
+            rule = self.domain.derived[f.name]
+            args = [b.get(a, a) for a in f.args]
+            binding = dict(zip([p.name for p in rule.params], args, strict=True))
+            self.expanded[name] = self.condition(rule.body, binding)
+        return self.expanded[name]
 
     def _connective(self, f: S.Connective, b: Binding) -> ir.Condition:
         parts = [self.condition(a, b) for a in f.args]

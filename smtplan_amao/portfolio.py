@@ -15,6 +15,7 @@ import math
 import multiprocessing
 import os
 import queue as queue_module
+import signal
 from collections.abc import Callable
 from typing import Any
 
@@ -96,6 +97,9 @@ def _cover_every_bound(configs: list[EncodingConfig], outcomes: dict[int, Outcom
 def _note_deaths(members: list[Any], answers: dict[int, tuple[str, Any]]) -> None:
     for k, member in enumerate(members):
         if k not in answers and not member.is_alive() and member.exitcode is not None:
+            if member.exitcode == -signal.SIGXCPU:  # its share of a CPU limit (RLIMIT_CPU)
+                answers[k] = ("outcome", Outcome("out-of-time", reason="CPU time limit"))
+                continue
             message = f"a portfolio member died (exit code {member.exitcode})"
             answers[k] = ("error", (message, ExitCode.INTERNAL_ERROR))
 

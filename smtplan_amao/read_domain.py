@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from . import syntax as S
+from .ground import changed_names
 from .read_common import (
     Context,
     check_declared_types,
@@ -15,6 +16,7 @@ from .read_common import (
     sections,
 )
 from .read_constraint import compile_invariants, read_constraint
+from .read_derived import check_derived, read_derived
 from .read_durative import changing_functions, compile_durative
 from .read_formula import Scope, read_condition, read_effects
 from .sexp import SList, read_single
@@ -34,7 +36,6 @@ SECTIONS = (
     ":constraint",
 )
 UNSUPPORTED_SECTIONS = {
-    ":derived": "derived predicates (:derived)",
     ":constraints": "trajectory constraints (:constraints)",
 }
 
@@ -58,6 +59,7 @@ def read_domain(text: str, filename: str) -> tuple[S.Domain, Context]:
             _read_section(domain, key, lst, ctx)
     constraints += _compile_durative(domain, timed, ctx)
     compile_invariants(domain, constraints, ctx, _read_operator)
+    check_derived(domain, changed_names(domain.operators)[0], ctx)
     if not saw_requirements:
         ctx.warn("domain has no :requirements section; reading it as PDDL+", root.pos)
     return domain, ctx
@@ -119,6 +121,8 @@ def _read_section(domain: S.Domain, key: str, lst: SList, ctx: Context) -> None:
         _read_signatures(domain, key, lst, ctx.enter(key[1:]))
     elif key in (":action", ":process", ":event"):
         domain.operators.append(_read_operator(domain, key[1:], lst, ctx))
+    elif key == ":derived":
+        read_derived(domain, lst, ctx)
     else:
         raise ctx.unsupported(f"{UNSUPPORTED_SECTIONS[key]}, section {key}", lst)
 

@@ -162,6 +162,16 @@ class Operator:
     pos: Position
 
 
+@dataclass(frozen=True)
+class Derived:
+    """A derived predicate ``(:derived (p ?x) body)``: ``(p a)`` holds iff ``body[a/?x]``."""
+
+    name: str
+    params: tuple[Param, ...]
+    body: Formula
+    pos: Position
+
+
 @dataclass
 class Domain:
     name: str
@@ -172,6 +182,7 @@ class Domain:
     predicates: dict[str, Signature] = field(default_factory=dict)
     functions: dict[str, Signature] = field(default_factory=dict)
     operators: list[Operator] = field(default_factory=list)
+    derived: dict[str, Derived] = field(default_factory=dict)
     goal_extras: list[Formula] = field(default_factory=list)  # conjoined to every goal
     zero_init: set[str] = field(default_factory=set)  # functions that start at 0 (clocks)
 

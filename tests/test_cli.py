@@ -36,7 +36,9 @@ def test_unsupported_feature_exit_code(tmp_path, capsys):
     bad = tmp_path / "d.pddl"
     bad.write_text("(define (domain d) (:predicates (p)) (:derived (p) (p)))")
     assert main(["parse", str(bad), TANK_P]) == ExitCode.UNSUPPORTED
-    assert "unsupported PDDL+ feature: derived predicates" in capsys.readouterr().err
+    assert "unsupported PDDL+ feature: recursive derived predicates (p -> p)" in (
+        capsys.readouterr().err
+    )
 
 
 def test_usage_error_exit_code(capsys):

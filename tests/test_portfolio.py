@@ -152,3 +152,14 @@ def test_no_plan_at_skipped_bounds_names_the_bounds_checked(
     args = ["plan", DOMAIN, PROBLEM, "--bound-max", "1", "--encoding", "bounds-even"]
     assert main(args) == ExitCode.NO_PLAN_IN_BOUND  # bound 0 only: the start is no goal
     assert "no plan at the bounds checked (0)" in capsys.readouterr().err
+
+
+@pytest.mark.usefixtures("two_cores")
+def test_a_member_stopped_by_the_cpu_limit_is_out_of_time() -> None:
+    import signal
+
+    def run(config: EncodingConfig) -> Outcome:
+        os.kill(os.getpid(), signal.SIGXCPU)  # what RLIMIT_CPU sends
+        return Outcome("plan")
+
+    assert portfolio.plan_portfolio(_configs(), run)[1].status == "out-of-time"
