@@ -18,7 +18,7 @@ from smtplan_amao.plan_durative import durative_names, fold, unfold
 from smtplan_amao.planner import plan_task
 from smtplan_amao.validate import validate
 
-from .conftest import FIXTURES
+from .conftest import FIXTURES, assert_val_agrees
 
 DUR = FIXTURES / "durative"
 
@@ -110,17 +110,9 @@ def test_cli_prints_durations(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     ],
 )
 def test_val_agrees_on_the_known_plans(problem: str, plan: str) -> None:
-    from smtplan_amao.val import ValUnavailable, validate_with_val
-
     domain = "powerplant" if problem == "powerplant" else "tap"
     paths = (DUR / f"{domain}-domain.pddl", DUR / f"{problem}-problem.pddl")
-    steps = read_plan(DUR / f"{plan}.plan")
-    try:
-        verdict = validate_with_val(*paths, steps)
-    except ValUnavailable as exc:
-        pytest.skip(f"VAL not available: {exc}")
-    ours = validate(load_task(*paths), steps).valid
-    assert verdict.verdict == ("valid" if ours else "invalid"), verdict.output
+    assert_val_agrees(*paths, DUR / f"{plan}.plan")
 
 
 def test_separated_preset_keeps_dependent_steps_apart() -> None:

@@ -15,7 +15,7 @@ from smtplan_amao.plan_durative import fold
 from smtplan_amao.planner import plan_task
 from smtplan_amao.validate import validate
 
-from .conftest import FIXTURES
+from .conftest import FIXTURES, assert_val_agrees
 
 DUR = FIXTURES / "durative"
 OVEN = (DUR / "oven-domain.pddl", DUR / "oven-problem.pddl")
@@ -60,15 +60,7 @@ def test_val_agrees(plan: str) -> None:
     """VAL judges the valid plan invalid: its forall over a conditional effect of a
     durative action adds ``(shaken b)`` for a tray not baked at the shake's start
     (results/val-disagreements.md), so only the plans without that difference."""
-    from smtplan_amao.val import ValUnavailable, validate_with_val
-
-    steps = read_plan(DUR / f"{plan}.plan")
-    try:
-        verdict = validate_with_val(*OVEN, steps)
-    except ValUnavailable as exc:
-        pytest.skip(f"VAL not available: {exc}")
-    ours = validate(load_task(*OVEN), steps).valid
-    assert verdict.verdict == ("valid" if ours else "invalid"), verdict.output
+    assert_val_agrees(*OVEN, DUR / f"{plan}.plan")
 
 
 @pytest.mark.parametrize(
