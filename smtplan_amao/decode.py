@@ -11,6 +11,7 @@ rejects is an internal error and is never returned.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
@@ -32,7 +33,12 @@ class NoRationalSchedule(InternalError):
 
 class RejectedModel(InternalError):
     """The validator rejects the plan of a model: one of the encoding's documented
-    approximations (``encodings/README.md``) met a case where it differs."""
+    approximations (``encodings/README.md``) met a case where it differs. The planner
+    fills in the models rejected so far and whether the cone of influence dropped part
+    of the task (then a search with the whole task may still succeed)."""
+
+    rejected: Sequence[str] = ()
+    cone_dropped: bool = False
 
 
 def block_pattern(enc: HappeningEncoder, n: int) -> None:

@@ -73,7 +73,7 @@ def plan_task(
     try:
         return _plan_task(task, config, search, time_limit)
     except RejectedModel as exc:
-        if not getattr(exc, "cone_dropped", False):
+        if not exc.cone_dropped:
             raise
         left = None if time_limit is None else max(0.0, time_limit - (time.time() - began))
         out = _plan_task(task, replace(config, cone_of_influence=False), search, left)
