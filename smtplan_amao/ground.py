@@ -12,6 +12,7 @@ from .errors import InputError, UnsupportedFeature
 from .evaluate import compare_holds
 from .poly import Poly
 from .read_common import supertypes
+from .read_derived import refuse_derived_facts
 from .simplify import conj, disj, divisors_defined, negate
 
 Binding = dict[str, str]
@@ -43,13 +44,7 @@ class Grounder:
         self.continuous_funcs = continuous_names(domain.operators)
         self.expanded: dict[str, ir.Condition] = {}  # ground derived atom -> its ground body
         self.objects = {**domain.constants, **problem.objects}
-        for fact in problem.init_facts:
-            if fact.name in domain.derived:
-                raise InputError(
-                    f"the derived predicate '{fact.name}' in :init",
-                    fact.pos,
-                    expected="initial facts of basic predicates (a derived one follows from them)",
-                )
+        refuse_derived_facts(domain, problem)
         self.facts = {ground_name(f.name, f.args) for f in problem.init_facts}
         self.values = {
             ground_name(v.fluent.name, v.fluent.args): v.value for v in problem.init_values

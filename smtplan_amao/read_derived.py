@@ -12,7 +12,7 @@ a warning), and no effect or initial fact may set it. A predicate that depends o
 from __future__ import annotations
 
 from . import syntax as S
-from .errors import UnsupportedFeature
+from .errors import InputError, UnsupportedFeature
 from .read_common import Context, expect_list, expect_name, read_typed_list
 from .read_formula import Scope, read_condition
 from .sexp import SList
@@ -66,6 +66,18 @@ def check_derived(domain: S.Domain, changed: set[str], ctx: Context) -> None:
             feature = f"recursive derived predicates ({' -> '.join(cycle)})"
             raise UnsupportedFeature(
                 f"unsupported PDDL+ feature: {feature}", domain.derived[name].pos, ctx.trail
+            )
+
+
+def refuse_derived_facts(domain: S.Domain, problem: S.Problem) -> None:
+    """A derived atom follows from the state: an initial (or timed) fact may not set it."""
+    timed = [t.effect.atom for t in problem.timed_facts if isinstance(t.effect, S.Literal_)]
+    for fact in [*problem.init_facts, *timed]:
+        if fact.name in domain.derived:
+            raise InputError(
+                f"the derived predicate '{fact.name}' in :init",
+                fact.pos,
+                expected="initial facts of basic predicates (a derived one follows from them)",
             )
 
 
