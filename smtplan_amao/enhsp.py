@@ -14,6 +14,11 @@ Facts measured on recorded outputs (``tests/fixtures/enhsp/``):
 * ``Elapsed Time`` and the ``@PlanEND`` of the ``-sp`` file can be wrong (0.15
   with ``-dp 0.5 -de 0.5`` prints 0.5 for a plan whose last step is at 7.5); both
   are kept as claims only.
+* The last ``-----waiting----`` line of 0.15 can print the time of the last step
+  instead of the end of the wait (a plan of 3 steps up to 3.0, whose goal holds at 13).
+  ``Metric (Search)`` is then the reliable figure: without a ``:metric`` it counts one
+  per action and one per planning delta of time (``Delta time planning model``), so the
+  end is ``(metric - actions) x delta`` when that is later than the printed one.
 * Exceptions go to stderr with exit code 0 (and 0.15 may then claim
   "Unsolvable Problem"); a syntax error exits 255, as does 0.10's "Problem
   Detected as Unsolvable". A stale ``-sp`` file is not overwritten on failure.
@@ -65,6 +70,7 @@ _FIGURES = {
 }
 _FIGURE_LINE = re.compile(r"^(?P<key>[A-Za-z][A-Za-z ()-]*?)\s*:\s*(?P<value>-?[\d.]+(?:E-?\d+)?)$")
 _PLAN_END = re.compile(r"^(?P<t>\S+)\s*:\s*@PlanEND\b", re.I)
+_DELTA = re.compile(r"^Delta time planning model:\s*(?P<d>[\d.]+)$")
 
 
 class EnhspUnavailable(RuntimeError):
@@ -84,6 +90,8 @@ class EnhspFigures:
     plan_length: int | None = None
     elapsed_time: Fraction | None = None  # ENHSP's claimed makespan, not trusted
     metric: float | None = None
+    delta_planning: Fraction | None = None  # the time step of ENHSP's search
+    end_from_metric: bool = False  # the printed waits ended too early: end from the metric
     plan_end_claimed: Fraction | None = None  # @PlanEND of the -sp file, not trusted
 
 
@@ -157,7 +165,8 @@ def run_enhsp(
         code, timed_out, usage = _spawn(cmd, sink, timeout)
     text = raw.read_text(encoding="utf-8", errors="replace")
     saved = plan_file.read_text(encoding="utf-8") if plan_file.is_file() else None
-    result = parse_output(text, saved, code, timed_out)
+    time_metric = ":metric" not in Path(problem).read_text(errors="replace").lower()
+    result = parse_output(text, saved, code, timed_out, time_metric)
     result.raw_output, result.command = raw, cmd
     result.wall_time, result.cpu_time, result.peak_rss_mb = usage
     return result
@@ -193,9 +202,14 @@ def _spawn(cmd: list[str], sink, timeout: float) -> tuple[int | None, bool, tupl
 
 # -- parsing ----------------------------------------------------------------------
 def parse_output(
-    text: str, plan_file: str | None = None, returncode: int | None = 0, timed_out: bool = False
+    text: str,
+    plan_file: str | None = None,
+    returncode: int | None = 0,
+    timed_out: bool = False,
+    time_metric: bool = True,
 ) -> EnhspResult:
-    """Status, plan, real end time and figures from ENHSP's (merged) output."""
+    """Status, plan, real end time and figures from ENHSP's (merged) output;
+    ``time_metric``: the problem has no ``:metric`` (ENHSP's search cost is then steps)."""
     figures = parse_figures(text)
     figures.plan_end_claimed = _claimed_end(plan_file)
     status, message = classify(text, returncode, timed_out)
@@ -203,8 +217,19 @@ def parse_output(
     plan_lines = plan_section(text)
     if plan_lines is not None:
         result.plan = read_enhsp_plan(plan_lines)
+        searched = _searched_end(figures, result.plan) if time_metric else None
+        if searched is not None and searched > result.plan.end_time:
+            result.plan.end_time, figures.end_from_metric = searched, True
         result.end_time = result.plan.end_time
     return result
+
+
+def _searched_end(figures: EnhspFigures, plan: Plan) -> Fraction | None:
+    """The end that the search cost implies: one per action, one per delta of time."""
+    if figures.metric is None or not figures.delta_planning:
+        return None
+    steps = round(figures.metric) - len(plan.steps)
+    return steps * figures.delta_planning if steps >= 0 else None
 
 
 def classify(text: str, returncode: int | None, timed_out: bool) -> tuple[str, str]:
@@ -259,6 +284,9 @@ def read_enhsp_plan(lines: list[str]) -> Plan:
 def parse_figures(text: str) -> EnhspFigures:
     figures = EnhspFigures()
     for line in text.splitlines():
+        delta = _DELTA.match(line.strip())
+        if delta:
+            figures.delta_planning = Fraction(delta.group("d"))
         match = _FIGURE_LINE.match(line.strip())
         if match and match.group("key") in _FIGURES:
             name = _FIGURES[match.group("key")]

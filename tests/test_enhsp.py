@@ -73,6 +73,31 @@ def test_wrong_015_plan_is_rejected_and_010_plan_valid() -> None:
     assert validate(task, parse("enhsp-0.10", "rotor3-dp05").plan).valid
 
 
+def test_015_last_wait_printed_short_end_from_the_search_metric() -> None:
+    """0.15 prints the last wait as ending at 3.0, where its last step is; its search
+    cost (16: 3 actions and 13 time steps of 1.0) says the plan ends at 13, and there the
+    goal holds (at 3.0 it does not)."""
+    result = parse("enhsp-0.15", "mcu-n08-t2")
+    assert result.figures.delta_planning == 1 and result.figures.metric == 16
+    assert result.figures.end_from_metric and result.end_time == 13
+    root = HERE.parent.parent.parent
+    task = load_task(
+        root / "domains/mcu-modified.pddl", root / "instances/problems/modified/mcu-0.5/n08-t2.pddl"
+    )
+    assert validate(task, result.plan).valid
+    short = parse_output(*recorded("enhsp-0.15", "mcu-n08-t2")[:2], 0, False, time_metric=False)
+    assert short.end_time == 3 and not validate(task, short.plan).valid
+
+
+@pytest.mark.parametrize(("jar", "case"), [(j, c) for j in BOTH for c in ("rotor2", "rotor3-dp05")])
+def test_the_search_metric_agrees_with_printed_waits_that_are_right(jar: str, case: str) -> None:
+    result = parse(jar, case)
+    figures = result.figures
+    assert not figures.end_from_metric
+    searched = (round(figures.metric) - len(result.plan.steps)) * figures.delta_planning
+    assert searched == result.end_time  # the cost formula gives the printed end exactly
+
+
 @pytest.mark.parametrize("jar", BOTH)
 def test_exception_with_exit_code_zero_is_a_crash(jar: str) -> None:
     body, _plan, code = recorded(jar, "tank-hlm-exception")
