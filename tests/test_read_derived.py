@@ -6,6 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smtplan_amao.cli import main
 from smtplan_amao.encoding_config import EncodingConfig
@@ -109,3 +111,66 @@ def test_a_timed_derived_fact_is_an_input_error(
     Path(problem).write_text("(define (problem x) (:domain d) (:init (at 5 (q))) (:goal (q)))")
     assert main(["plan", domain, problem]) == 30
     assert "derived predicate 'q' in :init" in capsys.readouterr().err
+
+
+BASIC = ["p0", "p1", "p2", "p3"]
+
+
+def _formula(derived: int) -> st.SearchStrategy:
+    leaves = [f"({p})" for p in BASIC] + [f"(d{j})" for j in range(derived)]
+    return st.recursive(
+        st.sampled_from(leaves),
+        lambda inner: st.one_of(
+            st.lists(inner, min_size=1, max_size=3).map(lambda xs: f"(and {' '.join(xs)})"),
+            st.lists(inner, min_size=1, max_size=3).map(lambda xs: f"(or {' '.join(xs)})"),
+            inner.map(lambda x: f"(not {x})"),
+            st.tuples(inner, inner).map(lambda xy: f"(imply {xy[0]} {xy[1]})"),
+        ),
+        max_leaves=6,
+    )
+
+
+def _truth(text: str, true: set[str], rules: list[str]) -> bool:
+    """Direct semantics: read the formula text and evaluate, derived atoms by their rule."""
+    from smtplan_amao.sexp import SAtom, read_single
+
+    def ev(node) -> bool:
+        head, *args = node.items
+        if isinstance(head, SAtom) and head.text in ("and", "or", "not", "imply"):
+            vals = [ev(a) for a in args]
+            return {"and": all(vals), "or": any(vals), "not": not vals[0],
+                    "imply": (not vals[0]) or vals[-1]}[head.text]  # fmt: skip
+        if head.text.startswith("d"):
+            return ev(read_single(rules[int(head.text[1:])], "<rule>", "rule", [], []))
+        return head.text in true
+
+    return ev(read_single(text, "<goal>", "goal", [], []))
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    rules=st.integers(0, 3).flatmap(
+        lambda n: st.tuples(*[_formula(i) for i in range(n)]) if n else st.just(())
+    ),
+    goal_seed=st.data(),
+    true=st.sets(st.sampled_from(BASIC)),
+)
+def test_expansion_agrees_with_the_rules(tmp_path_factory, rules, goal_seed, true) -> None:
+    """Rules d_i over basic atoms and earlier d_j (so no recursion), a random goal over
+    all of them, a random initial state: the grounded goal holds there exactly when the
+    rules, evaluated directly, say it does."""
+    goal = goal_seed.draw(_formula(len(rules)))
+    tmp = tmp_path_factory.mktemp("derived")
+    decls = " ".join(f"({p})" for p in BASIC + [f"d{i}" for i in range(len(rules))])
+    rule_text = "\n".join(f" (:derived (d{i}) {body})" for i, body in enumerate(rules))
+    (tmp / "d.pddl").write_text(
+        f"(define (domain d) (:requirements :derived-predicates)\n (:predicates {decls})\n"
+        f"{rule_text}\n (:action touch :parameters () :precondition (and)\n"
+        f"  :effect (and {' '.join(f'({p})' for p in BASIC)})))\n"
+    )
+    init = " ".join(f"({p})" for p in sorted(true))
+    (tmp / "p.pddl").write_text(f"(define (problem p) (:domain d) (:init {init}) (:goal {goal}))")
+    from smtplan_amao.evaluate import holds, initial_state
+
+    task = load_task(tmp / "d.pddl", tmp / "p.pddl")
+    assert holds(task.goal, initial_state(task)) == _truth(goal, true, list(rules))
