@@ -140,6 +140,8 @@ def outcome_json(out: Outcome) -> dict[str, Any]:
 
 def _message(out: Outcome, bound_max: int) -> str:
     if out.status == "no-plan-in-bound":
+        if out.reason:  # proved for every bound
+            return f"no plan: {out.reason}"
         checked = [r.bound for r in out.records]
         if checked != list(range(bound_max + 1)) and checked:  # --step, a stride, a minimum
             shown = ", ".join(map(str, checked if len(checked) < 6 else checked[:3]))

@@ -184,6 +184,26 @@ def _tokens_private(task: ir.Task, wrap: Wrap) -> bool:
     return not any(atoms & cond_vars(p.precondition) for p in task.processes)
 
 
+def settles_in_range(task: ir.Task, wrap: Wrap) -> bool:
+    """Is the wrap fluent within ``[lo, hi]`` (its wrapped sides) in every state where no
+    event is enabled? So when the tokens start ready and a reset event restores them
+    whenever they are flipped (:func:`_tokens_private` checks who touches them, not that
+    a reset exists), so above ``hi`` either the wrap or the reset is enabled."""
+    if not wrap.tokens:
+        return True
+    ready = all((atom in task.init_true) == polarity for atom, polarity in wrap.tokens)
+    flipped = frozenset((a, not v) for a, v in wrap.tokens)
+    restore = {ir.BoolEffect(a, v) for a, v in wrap.tokens}
+    return ready and any(
+        _literals(list(_conjuncts(ev.precondition))) == flipped and set(ev.effects) == restore
+        for ev in task.events
+    )
+
+
+def _conjuncts(cond: ir.Condition) -> tuple[ir.Condition, ...]:
+    return cond.items if isinstance(cond, ir.And) else (cond,)
+
+
 def _flips_tokens(ev: ir.GroundEvent, tokens: frozenset[tuple[str, bool]]) -> bool:
     """``ev`` is a wrap event (of some fluent) with exactly these token literals."""
     fluents = [e.fluent for e in ev.effects if isinstance(e, ir.NumericEffect)]

@@ -11,7 +11,7 @@ class ExitCode:
     OK = 0  # plan found / plan valid
     PLAN_INVALID = 1  # `validate`: the plan violates the semantics or misses the goal
     USAGE = 2  # bad command line (click's own code)
-    NO_PLAN_IN_BOUND = 10  # `plan`: no plan with at most --bound-max happenings
+    NO_PLAN_IN_BOUND = 10  # `plan`: no plan with at most --bound-max happenings (or none at all)
     OUT_OF_MEMORY = 22
     OUT_OF_TIME = 23
     INPUT_ERROR = 30  # syntax, type or reference error in a domain, problem or plan

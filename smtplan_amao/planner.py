@@ -18,6 +18,7 @@ from .deepen import BoundRecord, deepen, remaining
 from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
 from .errors import ExitCode
+from .goal_reach import unreachable_goal
 from .plan import Plan
 from .plan_optimize import deadline_for, describe, improve, metric_fluents, target_of
 from .plan_trim import trim_plan
@@ -99,6 +100,10 @@ def _plan_task(
     began = time.time()
     deadline = None if time_limit is None else began + time_limit
     start = time.perf_counter()
+    why = unreachable_goal(task, config.max_taylor_degree)
+    if why is not None:  # no bound can help: say so rather than search them all
+        setup = {"setup": time.perf_counter() - start}
+        return Outcome("no-plan-in-bound", reason=why, timings=setup)
     target = target_of(search.optimize, task)
     # ``auto`` never enlarges the search's formula: a metric outside the goal's cone of
     # influence is then left alone; ``metric`` keeps its fluents in the encoding
