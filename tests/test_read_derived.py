@@ -89,11 +89,12 @@ def test_bad_derived_predicates(
     assert message in err and f"{domain}:3:" in err and "Traceback" not in err
 
 
+@pytest.mark.parametrize("init", ["(p) (q)", "(p) (at 5 (q))"])  # a fact, a timed literal
 def test_a_derived_fact_in_init_is_an_input_error(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], init: str
 ) -> None:
     domain, problem = _domain(tmp_path, "(:derived (q) (p))")
-    Path(problem).write_text("(define (problem x) (:domain d) (:init (p) (q)) (:goal (q)))")
+    Path(problem).write_text(f"(define (problem x) (:domain d) (:init {init}) (:goal (q)))")
     assert main(["plan", domain, problem]) == 30
     assert "derived predicate 'q' in :init" in capsys.readouterr().err
 
@@ -102,15 +103,6 @@ def test_a_goal_on_a_derived_predicate_plans(tmp_path: Path) -> None:
     domain, problem = _domain(tmp_path, "(:derived (q) (p))")
     out = plan_task(load_task(domain, problem), EncodingConfig(), bounds=range(0, 3))
     assert out.status == "plan" and out.bound == 0  # (p) holds at the start, so (q) does
-
-
-def test_a_timed_derived_fact_is_an_input_error(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    domain, problem = _domain(tmp_path, "(:derived (q) (p))")
-    Path(problem).write_text("(define (problem x) (:domain d) (:init (at 5 (q))) (:goal (q)))")
-    assert main(["plan", domain, problem]) == 30
-    assert "derived predicate 'q' in :init" in capsys.readouterr().err
 
 
 BASIC = ["p0", "p1", "p2", "p3"]
