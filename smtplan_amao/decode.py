@@ -11,6 +11,7 @@ rejects is an internal error and is never returned.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -145,7 +146,9 @@ def _assumptions(enc: HappeningEncoder, layout: list[Entry], den: int) -> list[A
     return out
 
 
-def rationalise(enc: HappeningEncoder, n: int, rounds: int = 3) -> tuple[Plan, int] | None:
+def rationalise(
+    enc: HappeningEncoder, n: int, rounds: int = 3, deadline: float | None = None
+) -> tuple[Plan, int] | None:
     """Re-solve with the model's actions kept and their times fixed to nearby rationals.
 
     Tries the layouts of :func:`_layouts` at finer and finer roundings; a new model
@@ -155,12 +158,13 @@ def rationalise(enc: HappeningEncoder, n: int, rounds: int = 3) -> tuple[Plan, i
     for layout in _layouts(_snapshot(enc, n)):
         m = len(layout) - 1
         for den in DENOMINATORS:
-            if enc.b.check(_assumptions(enc, layout, den), None) != "sat":
+            left = None if deadline is None else max(0.001, deadline - time.time())
+            if enc.b.check(_assumptions(enc, layout, den), left) != "sat":
                 continue
             plan, exact = read_plan(enc, m)
             if exact:
                 return plan, m
-            deeper = rationalise(enc, m, rounds - 1) if rounds > 1 else None
+            deeper = rationalise(enc, m, rounds - 1, deadline) if rounds > 1 else None
             if deeper is not None:
                 return deeper
     return None
@@ -184,13 +188,21 @@ def on_grid(enc: HappeningEncoder, n: int, den: int = 1000) -> Plan | None:
 
 
 def decode(
-    task: ir.Task, enc: HappeningEncoder, n: int, tidy: bool = True
+    task: ir.Task,
+    enc: HappeningEncoder,
+    n: int,
+    tidy: bool = True,
+    deadline: float | None = None,
 ) -> tuple[Plan, ValidationReport]:
     """The validated plan of the current model (raises InternalError if invalid); with
     ``tidy``, long times are shortened where the validator still accepts the plan."""
     plan, exact = read_plan(enc, n)
     if not exact:
-        rational = rationalise(enc, n)
+        # first the validator on nearby rational times (cheap), then the solver again
+        rounded = _rounded(task, plan, enc.config.separation)
+        if rounded is not None:
+            return rounded
+        rational = rationalise(enc, n, deadline=deadline)
         if rational is None:
             grid = on_grid(enc, n)
             rational = None if grid is None else (grid, n)
@@ -227,6 +239,12 @@ def tidy_times(
     times = [s.time for s in plan.steps] + [plan.end()]
     if all(_decimal(t) for t in times):
         return plan, report
+    return _rounded(task, plan, gap) or (plan, report)
+
+
+def _rounded(task: ir.Task, plan: Plan, gap: Fraction) -> tuple[Plan, ValidationReport] | None:
+    """The first rounding of the plan's times (1/1000, 1/10^6, 1/10^9; nearest, up, down)
+    that the validator accepts, its steps ``gap`` apart; None if none does."""
     for den in DENOMINATORS[:3]:
         for mode in ("near", "up", "down"):
             steps = [
@@ -239,7 +257,7 @@ def tidy_times(
             verdict = validate(task, candidate)
             if verdict.valid:
                 return candidate, verdict
-    return plan, report
+    return None
 
 
 def _round_time(t: Fraction, den: int, mode: str) -> Fraction:

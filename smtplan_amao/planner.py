@@ -187,7 +187,7 @@ def _decode_some_model(
     approximation, recorded in ``rejected``), is excluded and the solver asked again."""
     for _ in range(tries):
         try:
-            return decode(task, enc, n)
+            return decode(task, enc, n, deadline=deadline)
         except (NoRationalSchedule, RejectedModel) as exc:
             if isinstance(exc, RejectedModel):
                 rejected.append(str(exc))

@@ -64,13 +64,47 @@ def test_a_model_without_rational_schedule_is_excluded_not_printed(monkeypatch) 
     task = load_task(*CART)
     calls: list[int] = []
 
-    def first_fails(task, enc, n):  # as if the first model's times were pinned irrational
+    def first_fails(task, enc, n, **kw):  # as if the first model's times were pinned irrational
         calls.append(n)
         if len(calls) == 1:
             raise NoRationalSchedule("pinned")
-        return decode(task, enc, n)
+        return decode(task, enc, n, **kw)
 
     monkeypatch.setattr(planner, "decode", first_fails)
     out = plan_task(task, EncodingConfig(), bounds=range(0, 5), time_limit=120)
     assert out.status == "plan" and validate(task, out.plan).valid
     assert len(calls) >= 2 and out.bound >= calls[0]
+
+
+def test_an_irrational_model_is_first_rounded_for_the_validator(monkeypatch) -> None:
+    """When the model's times are irrational, nearby rational times that the validator
+    accepts are taken without asking the solver again (``rationalise`` is not called)."""
+    from smtplan_amao import decode as decode_module
+    from smtplan_amao.planner import Search, _encoder
+
+    task = load_task(*CART)
+    config = EncodingConfig()
+    enc = _encoder(task, config, Search("z3", range(0, 4), None, False, None, False), frozenset())
+    n = next(k for k in range(4) if enc_check(enc, k))
+    real = decode_module.read_plan
+
+    def irrational(enc, n):  # the model's plan, as if its times had come out irrational
+        plan, _ = real(enc, n)
+        off = Fraction(1, 3 * 10**13)
+        steps = [PlanStep(s.time + (off if s.time else 0), s.action) for s in plan.steps]
+        return Plan(steps=steps, end_time=plan.end() + off), False
+
+    def no_solver(*args, **kw):
+        raise AssertionError("rationalise called although a rounding validates")
+
+    monkeypatch.setattr(decode_module, "read_plan", irrational)
+    monkeypatch.setattr(decode_module, "rationalise", no_solver)
+    plan, report = decode_module.decode(task, enc, n)
+    assert report.valid and validate(task, plan).valid
+    assert all(_short(s.time) for s in plan.steps) and _short(plan.end())
+
+
+def enc_check(enc, k: int) -> bool:
+    while len(enc.happenings) <= k:
+        enc.extend()
+    return enc.b.check([enc.end_literal(k)], 60) == "sat"

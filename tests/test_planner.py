@@ -26,11 +26,11 @@ def test_a_rejected_model_is_excluded_and_the_next_one_validated(
 ) -> None:
     real, calls = planner.decode, []
 
-    def reject_first(task, enc, n):
+    def reject_first(task, enc, n, **kw):
         calls.append(n)
         if len(calls) == 1:
             raise RejectedModel("the planner produced a plan the validator rejects: test")
-        return real(task, enc, n)
+        return real(task, enc, n, **kw)
 
     monkeypatch.setattr(planner, "decode", reject_first)
     out = planner.plan_task(_tank(), EncodingConfig(), bounds=range(0, 6))
@@ -40,7 +40,7 @@ def test_a_rejected_model_is_excluded_and_the_next_one_validated(
 
 
 def test_only_rejected_models_is_an_internal_error(monkeypatch: pytest.MonkeyPatch) -> None:
-    def reject(task, enc, n):
+    def reject(task, enc, n, **kw):
         raise RejectedModel("the planner produced a plan the validator rejects: always")
 
     monkeypatch.setattr(planner, "decode", reject)
