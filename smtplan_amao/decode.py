@@ -11,12 +11,12 @@ rejects is an internal error and is never returned.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
 from . import ir
+from .deepen import remaining
 from .encode_happening import HappeningEncoder
 from .encode_terms import smt_name
 from .errors import InternalError, UnsupportedFeature
@@ -158,8 +158,7 @@ def rationalise(
     for layout in _layouts(_snapshot(enc, n)):
         m = len(layout) - 1
         for den in DENOMINATORS:
-            left = None if deadline is None else max(0.001, deadline - time.time())
-            if enc.b.check(_assumptions(enc, layout, den), left) != "sat":
+            if enc.b.check(_assumptions(enc, layout, den), remaining(deadline)) != "sat":
                 continue
             plan, exact = read_plan(enc, m)
             if exact:

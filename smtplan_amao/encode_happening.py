@@ -26,6 +26,7 @@ from .encode_terms import Conditions, Motion, SymState, smt_name
 from .encode_zero import ZeroCrossing
 from .encoding_config import EncodingConfig
 from .evaluate import compares_in
+from .simplify import conjuncts
 
 Term = Any
 
@@ -233,8 +234,7 @@ class HappeningEncoder:
     def _own_comparisons(self, proc: ir.GroundProcess) -> list[ir.Compare]:
         """Top-level comparisons of the precondition over fluents the process itself moves."""
         moved = {r.fluent for r in proc.rates}
-        cond = proc.precondition
-        items = cond.items if isinstance(cond, ir.And) else (cond,)
+        items = conjuncts(proc.precondition)
         return [c for c in items if isinstance(c, ir.Compare) and c.expr.variables() & moved]
 
     def _slot(self, i: int, k: int, state: SymState, hv: HappeningVars) -> tuple[SymState, Term]:

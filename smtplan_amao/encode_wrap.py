@@ -33,6 +33,7 @@ from .encode_cone import cond_vars, effect_writes
 from .encode_flows import tau_degree, trajectory
 from .evaluate import compare_holds, compares_in
 from .poly import Poly
+from .simplify import conjuncts
 
 
 @dataclass(frozen=True)
@@ -97,7 +98,7 @@ def _wrap_of(x: str, events: list[ir.GroundEvent]) -> Wrap | None:
 
 
 def _parse_event(ev: ir.GroundEvent, x: str) -> _WrapEvent | None:
-    items = ev.precondition.items if isinstance(ev.precondition, ir.And) else (ev.precondition,)
+    items = conjuncts(ev.precondition)
     cmps = [c for c in items if isinstance(c, ir.Compare)]
     tokens = _literals([c for c in items if not isinstance(c, ir.Compare)])
     if len(cmps) != 1 or tokens is None:
@@ -168,15 +169,11 @@ def _tokens_private(task: ir.Task, wrap: Wrap) -> bool:
     """The token literals are flipped only by wrap events (of any fluent) and restored only
     by reset events (precondition: the flipped literals; effect: restore them); nothing
     but those events reads them, and no action or process writes them."""
-    flipped = frozenset((a, not v) for a, v in wrap.tokens)
-    restore = {ir.BoolEffect(a, v) for a, v in wrap.tokens}
     atoms = {a for a, _ in wrap.tokens}
     for ev in task.events:
         if not atoms & (cond_vars(ev.precondition) | effect_writes(ev.effects)):
             continue
-        items = ev.precondition.items if isinstance(ev.precondition, ir.And) else (ev.precondition,)
-        is_reset = _literals(list(items)) == flipped and set(ev.effects) == restore
-        if not is_reset and not _flips_tokens(ev, wrap.tokens):
+        if not _is_reset(ev, wrap.tokens) and not _flips_tokens(ev, wrap.tokens):
             return False
     others = [*task.actions, *task.processes]
     if any(atoms & effect_writes(o.effects) for o in others):
@@ -192,16 +189,14 @@ def settles_in_range(task: ir.Task, wrap: Wrap) -> bool:
     if not wrap.tokens:
         return True
     ready = all((atom in task.init_true) == polarity for atom, polarity in wrap.tokens)
-    flipped = frozenset((a, not v) for a, v in wrap.tokens)
-    restore = {ir.BoolEffect(a, v) for a, v in wrap.tokens}
-    return ready and any(
-        _literals(list(_conjuncts(ev.precondition))) == flipped and set(ev.effects) == restore
-        for ev in task.events
-    )
+    return ready and any(_is_reset(ev, wrap.tokens) for ev in task.events)
 
 
-def _conjuncts(cond: ir.Condition) -> tuple[ir.Condition, ...]:
-    return cond.items if isinstance(cond, ir.And) else (cond,)
+def _is_reset(ev: ir.GroundEvent, tokens: frozenset[tuple[str, bool]]) -> bool:
+    """``ev`` restores these tokens: precondition the flipped literals, effect restoring them."""
+    flipped = frozenset((a, not v) for a, v in tokens)
+    restore = {ir.BoolEffect(a, v) for a, v in tokens}
+    return _literals(list(conjuncts(ev.precondition))) == flipped and set(ev.effects) == restore
 
 
 def _flips_tokens(ev: ir.GroundEvent, tokens: frozenset[tuple[str, bool]]) -> bool:

@@ -23,6 +23,7 @@ from .encode_wrap import Wrap, find_wraps, transparent
 from .encoding_config import EncodingConfig
 from .evaluate import compares_in
 from .poly import Poly
+from .simplify import conjuncts
 
 if TYPE_CHECKING:
     from .encode_happening import HappeningEncoder
@@ -34,9 +35,8 @@ Jumps = tuple[Any, Any]  # an interval's wrap flags of one fluent: (up, down), N
 
 
 def guard_literals(cond: ir.Condition) -> tuple[Literal, ...]:
-    items = cond.items if isinstance(cond, ir.And) else (cond,)
     out: list[Literal] = []
-    for item in items:
+    for item in conjuncts(cond):
         if isinstance(item, ir.Atom):
             out.append((item.name, True))
         elif isinstance(item, ir.Not) and isinstance(item.item, ir.Atom):

@@ -67,10 +67,10 @@ _FIGURES = {
     "Plan-Length": "plan_length",
     "Elapsed Time": "elapsed_time",
     "Metric (Search)": "metric",
+    "Delta time planning model": "delta_planning",
 }
 _FIGURE_LINE = re.compile(r"^(?P<key>[A-Za-z][A-Za-z ()-]*?)\s*:\s*(?P<value>-?[\d.]+(?:E-?\d+)?)$")
 _PLAN_END = re.compile(r"^(?P<t>\S+)\s*:\s*@PlanEND\b", re.I)
-_DELTA = re.compile(r"^Delta time planning model:\s*(?P<d>[\d.]+)$")
 
 
 class EnhspUnavailable(RuntimeError):
@@ -284,9 +284,6 @@ def read_enhsp_plan(lines: list[str]) -> Plan:
 def parse_figures(text: str) -> EnhspFigures:
     figures = EnhspFigures()
     for line in text.splitlines():
-        delta = _DELTA.match(line.strip())
-        if delta:
-            figures.delta_planning = Fraction(delta.group("d"))
         match = _FIGURE_LINE.match(line.strip())
         if match and match.group("key") in _FIGURES:
             name = _FIGURES[match.group("key")]
@@ -295,7 +292,7 @@ def parse_figures(text: str) -> EnhspFigures:
 
 
 def _number(name: str, value: str) -> float | int | Fraction:
-    if name == "elapsed_time":
+    if name in ("elapsed_time", "delta_planning"):
         return Fraction(value)
     if name in ("expanded_nodes", "states_evaluated", "plan_length"):
         return int(float(value))

@@ -17,13 +17,14 @@ from . import ir
 from .encode_flows import vector_field
 from .encode_wrap import Wrap, find_wraps, settles_in_range
 from .evaluate import compare_holds, show_condition
+from .roots import exact_sign
+from .simplify import conjuncts
 
 
 def unreachable_goal(task: ir.Task, max_degree: int) -> str | None:
     """Why the goal cannot hold in any settled state (None when this check sees no reason)."""
     wraps = find_wraps(task, vector_field(task.processes), max_degree)
-    items = task.goal.items if isinstance(task.goal, ir.And) else (task.goal,)
-    for item in items:
+    for item in conjuncts(task.goal):
         if not isinstance(item, ir.Compare) or len(item.expr.variables()) != 1:
             continue
         (x,) = item.expr.variables()
@@ -52,14 +53,10 @@ def _can_hold(cmp: ir.Compare, x: str, wrap: Wrap) -> bool:
     slope = at(Fraction(1)) - at(Fraction(0))
     lo, hi = at(wrap.lo if wrap.down else None), at(wrap.hi if wrap.up else None)
     if slope == 0:
-        return compare_holds(cmp.op, _sign(at(Fraction(0))))
+        return compare_holds(cmp.op, exact_sign(at(Fraction(0))))
     low, high = (lo, hi) if slope > 0 else (hi, lo)  # the expression's ends; None: unbounded
     if cmp.op in (">", ">="):
-        return high is None or compare_holds(cmp.op, _sign(high))
+        return high is None or compare_holds(cmp.op, exact_sign(high))
     if cmp.op in ("<", "<="):
-        return low is None or compare_holds(cmp.op, _sign(low))
+        return low is None or compare_holds(cmp.op, exact_sign(low))
     return (low is None or low <= 0) and (high is None or high >= 0)  # "="
-
-
-def _sign(v: Fraction) -> int:
-    return (v > 0) - (v < 0)

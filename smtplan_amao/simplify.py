@@ -34,6 +34,11 @@ def _junction(parts: Iterable[ir.Condition], kind: type, absorbing: ir.Truth) ->
     return items[0] if len(items) == 1 else kind(tuple(items))
 
 
+def conjuncts(cond: ir.Condition) -> tuple[ir.Condition, ...]:
+    """The top-level conjuncts of ``cond`` (``cond`` itself unless it is an ``And``)."""
+    return cond.items if isinstance(cond, ir.And) else (cond,)
+
+
 def negate(c: ir.Condition) -> ir.Condition:
     """Negation pushed through constants, comparisons and double negation."""
     if isinstance(c, ir.Truth):
