@@ -93,8 +93,12 @@ def deadline_for(choice: str | bool, deadline: float | None, spent: float) -> fl
     """``auto`` gets a short budget (a share of the ``spent`` search time, at least 1 s, at
     most ``AUTO_BUDGET_S``): a plan found in a second is not held up for ten; an explicit
     choice runs until the time limit."""
-    if choice != "auto":
-        return deadline
+    return deadline if choice != "auto" else short_deadline(deadline, spent)
+
+
+def short_deadline(deadline: float | None, spent: float) -> float:
+    """The end of a short budget for an optional pass: half the ``spent`` search time,
+    at least 1 s, at most ``AUTO_BUDGET_S``, and never past ``deadline``."""
     budget = time.time() + min(AUTO_BUDGET_S, max(1.0, AUTO_SHARE * spent))
     return budget if deadline is None else min(deadline, budget)
 

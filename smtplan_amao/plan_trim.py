@@ -14,6 +14,7 @@ from collections.abc import Iterator
 
 from . import ir
 from .plan import Plan, PlanStep
+from .timebox import Expired, timebox
 from .validate import ValidationReport, validate
 
 MAX_STEPS = 60  # beyond this, the quadratic worst case costs more than it saves
@@ -47,7 +48,7 @@ def trim_plan(
     budget_s: float = BUDGET_S,
 ) -> tuple[Plan, ValidationReport]:
     """The plan with every removable step removed (as far as the deadline and the
-    budget allow), and its validation report."""
+    budget allow: a validation still running then is cut short), and its report."""
     if len(plan.steps) > MAX_STEPS:
         return plan, report
     stop = time.time() + budget_s
@@ -60,7 +61,11 @@ def trim_plan(
                 return plan, report
             steps = [s for k, s in enumerate(plan.steps) if k not in drop]
             shorter = Plan(steps=steps, end_time=plan.end(), source=plan.source)
-            verdict = validate(task, shorter)
+            try:  # one exact validation can outlast the budget (MCUA, irrational times)
+                with timebox(deadline - time.time()):
+                    verdict = validate(task, shorter)
+            except Expired:
+                return plan, report
             if verdict.valid:
                 plan, report, changed = shorter, verdict, True
                 break

@@ -20,7 +20,14 @@ from .encoding_config import EncodingConfig
 from .errors import ExitCode
 from .goal_reach import unreachable_goal
 from .plan import Plan
-from .plan_optimize import deadline_for, describe, improve, metric_fluents, target_of
+from .plan_optimize import (
+    deadline_for,
+    describe,
+    improve,
+    metric_fluents,
+    short_deadline,
+    target_of,
+)
 from .plan_trim import trim_plan
 from .validate import ValidationReport
 
@@ -151,7 +158,9 @@ def _plan_task(
         out.timings["optimize"] = time.perf_counter() - start
     if config.trim_plan:
         start = time.perf_counter()
-        out.plan, out.report = trim_plan(task, out.plan, out.report, deadline)
+        # tidying is worth a share of the search's time, not ten seconds of a 1 s plan
+        until = short_deadline(deadline, time.time() - began)
+        out.plan, out.report = trim_plan(task, out.plan, out.report, until)
         out.timings["trim"] = time.perf_counter() - start
     return out
 

@@ -3,9 +3,11 @@
 A number (:data:`Num`) is a :class:`~fractions.Fraction` whenever it is rational (the
 fast path) and an exact sympy expression only when it is irrational (a square root
 from a quadratic, or a ``CRootOf`` for higher degree). No float tolerance is ever
-used to decide a sign: :func:`exact_sign` decides zero exactly (sympy's own
-``is_zero`` or, when undecided, the minimal polynomial) and only then uses
-precision-doubling evaluation to tell the sign of a number known to be non-zero.
+used to decide a sign: :func:`exact_sign` first tries a rigorous interval enclosure
+(:mod:`.interval_sign`; it settles every number not close to zero), then decides zero
+exactly (sympy's own ``is_zero`` or, when undecided, the minimal polynomial) and only
+then uses precision-doubling evaluation to tell the sign of a number known to be
+non-zero.
 
 A univariate polynomial in the elapsed time ``tau`` is a coefficient list, lowest
 degree first: ``[c0, c1, c2]`` is ``c0 + c1*tau + c2*tau**2``. Roots: degree 1 by
@@ -23,6 +25,7 @@ from fractions import Fraction
 from typing import Any
 
 from .errors import UnsupportedFeature
+from .interval_sign import interval_sign
 
 
 class _LazySympy:
@@ -93,6 +96,9 @@ def exact_sign(x: Num) -> int:
     x = sympy.sympify(x)
     if x.is_Rational:
         return (x.p > 0) - (x.p < 0)
+    enclosed = interval_sign(x)  # fast and rigorous for numbers not close to zero
+    if enclosed is not None:
+        return enclosed
     if x.is_zero is None:
         mp = sympy.minimal_polynomial(x, sympy.Symbol("z"))
         if mp.as_poly().degree() == 1 and mp.as_poly().TC() == 0:

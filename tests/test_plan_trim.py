@@ -3,6 +3,7 @@ returns is one the validator accepts."""
 
 from __future__ import annotations
 
+import time
 from fractions import Fraction
 
 from smtplan_amao.pipeline import load_task
@@ -67,3 +68,21 @@ def test_an_unneeded_parameterless_durative_action_is_dropped() -> None:
     trimmed, trimmed_report = trim_plan(task, padded, report)
     assert [s.action for s in trimmed.steps] == [s.action for s in compiled.steps]
     assert trimmed_report.valid
+
+
+def test_a_validation_that_outlasts_the_budget_is_cut_short(monkeypatch) -> None:
+    task, plan = _task_and_plan()
+    padded = Plan(steps=plan.steps + [PlanStep(plan.end(), "(start-decrease l3 l2 h)")])
+    padded.end_time = plan.end()
+    report = validate(task, padded)
+    finished = []
+
+    def slow_validate(task, plan):  # stands for an exact validation taking minutes
+        time.sleep(30)
+        finished.append(plan)
+        return report
+
+    monkeypatch.setattr("smtplan_amao.plan_trim.validate", slow_validate)
+    trimmed, trimmed_report = trim_plan(task, padded, report, budget_s=0.3)
+    assert trimmed is padded and trimmed_report is report
+    assert not finished

@@ -1,0 +1,52 @@
+"""A time box around a pure-Python pass that may not watch the clock itself.
+
+Exact validation of a plan with events at irrational instants can take many seconds in
+sympy, and an optional pass (trimming a plan already validated) must not lose the plan
+it improves by running past the run's deadline. :func:`timebox` interrupts its block
+with :class:`Expired` after the given seconds, from an interval timer, and gives any
+outer timer (the ``--time-limit`` alarm of ``plan``) back what is left of it.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
+
+class Expired(Exception):
+    """The time box ran out before its block finished."""
+
+
+@contextmanager
+def timebox(seconds: float | None) -> Iterator[None]:
+    """Run the block for at most ``seconds`` (None: no limit). Off the main thread,
+    where signals cannot be used, the block runs unboxed."""
+    if seconds is None or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    if seconds <= 0:
+        raise Expired()
+
+    def expire(signum: int, frame: Any) -> None:
+        raise Expired()
+
+    began = time.monotonic()
+    previous = signal.signal(signal.SIGALRM, expire)
+    outer_left, _ = signal.setitimer(signal.ITIMER_REAL, seconds)
+    if outer_left and outer_left <= seconds:  # the outer alarm comes first: keep it
+        signal.setitimer(signal.ITIMER_REAL, outer_left)
+        signal.signal(signal.SIGALRM, previous)
+        previous = None
+    try:
+        yield
+    finally:
+        if previous is not None:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
+            if outer_left:
+                left = outer_left - (time.monotonic() - began)
+                signal.setitimer(signal.ITIMER_REAL, max(left, 1e-3))

@@ -1,0 +1,63 @@
+"""The time box: it interrupts a block that runs too long and leaves an outer alarm
+(the ``--time-limit`` of ``plan``) in place."""
+
+from __future__ import annotations
+
+import signal
+import time
+
+import pytest
+
+from smtplan_amao.timebox import Expired, timebox
+
+
+class _Outer(Exception):
+    pass
+
+
+def _outer_alarm(seconds: float):
+    def expire(signum, frame):
+        raise _Outer()
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    return previous
+
+
+def _clear(previous) -> None:
+    signal.setitimer(signal.ITIMER_REAL, 0)
+    signal.signal(signal.SIGALRM, previous)
+
+
+def test_a_block_that_runs_too_long_is_interrupted() -> None:
+    with pytest.raises(Expired), timebox(0.2):
+        time.sleep(10)
+
+
+def test_a_quick_block_finishes_and_no_limit_means_none() -> None:
+    with timebox(5):
+        done = True
+    with timebox(None):
+        time.sleep(0.01)
+    assert done and signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+
+def test_the_outer_alarm_gets_back_what_is_left_of_it() -> None:
+    previous = _outer_alarm(5.0)
+    try:
+        with pytest.raises(Expired), timebox(0.2):
+            time.sleep(10)
+        left, _ = signal.getitimer(signal.ITIMER_REAL)
+        assert 4.0 < left < 4.9
+        assert signal.getsignal(signal.SIGALRM) is not previous  # the outer handler
+    finally:
+        _clear(previous)
+
+
+def test_an_earlier_outer_alarm_still_fires() -> None:
+    previous = _outer_alarm(0.2)
+    try:
+        with pytest.raises(_Outer), timebox(10):
+            time.sleep(10)
+    finally:
+        _clear(previous)
