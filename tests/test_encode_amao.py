@@ -89,7 +89,13 @@ def test_suite_nog_and_mcu_up_to_five_links(domain: str, problem: str, witness: 
     check_suite(domain, problem, witness, time_limit=120)
 
 
+@pytest.mark.parametrize(("domain", "problem", "witness"), MCUA_SMALL)
+def test_suite_mcua_up_to_five_links(domain: str, problem: str, witness: str) -> None:
+    # 0.4 to 38 s each, 6.5 min for the 60 (2 cores, beside a benchmark, 2026-12-13)
+    check_suite(domain, problem, witness, time_limit=300)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize(("domain", "problem", "witness"), MCUA_SMALL + LARGER)
+@pytest.mark.parametrize(("domain", "problem", "witness"), LARGER)
 def test_suite_the_rest(domain: str, problem: str, witness: str) -> None:
     check_suite(domain, problem, witness, time_limit=300)
