@@ -173,6 +173,8 @@ def real_roots(coeffs: Coeffs) -> list[Num]:
     c = strip(coeffs)
     if len(c) <= 1:
         return []
+    if len(c) > 2 and is_exact_zero(c[0]):  # a root at 0: the rest has lower degree
+        return _sorted_distinct([Fraction(0), *real_roots(c[1:])])
     if len(c) == 2:
         return [normalize(-c[0] / c[1])]
     if all(isinstance(x, Fraction) for x in c):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any
 
 from . import ir
@@ -93,16 +94,44 @@ def _rates_of(task: ir.Task, active: tuple[str, ...]) -> Rates:
     return active_rates(p for p in task.processes if p.name in names)
 
 
-def next_change(task: ir.Task, state: State, dyn: Dynamics, horizon: Num) -> Num | None:
-    """Earliest ``tau`` in ``(0, horizon]`` at which an event or a process switches."""
+def next_change(
+    task: ir.Task, state: State, dyn: Dynamics, horizon: Num
+) -> tuple[Num, State] | None:
+    """Earliest ``tau`` in ``(0, horizon]`` at which an event or a process switches,
+    with the state reached then."""
     if not dyn.rates:
         return None
     traj = trajectories(dyn.rates, state.values)
-    for tau in _candidates(task, state, traj, horizon):
-        later = state.with_values(advance(traj, state.values, tau))
+    for tau, crossing in _candidates(task, state, traj, horizon):
+        values = advance(traj, state.values, tau)
+        later = state.with_values({**values, **_snapped(crossing, values)})
         if _changes_at(task, later, dyn):
-            return tau
+            return tau, later
     return None
+
+
+def _snapped(crossing: set[Poly], values: dict[str, Num]) -> dict[str, Num]:
+    """Exact rational values for the fluents that reach a threshold at this root.
+
+    ``tau`` is a root of ``a * f + b`` along the trajectory, so ``f`` is exactly
+    ``-b / a`` there; its computed value is the same number written as nested radicals
+    (MCUA, after events at irrational instants), whose comparison with the threshold
+    would need an exact zero test, the validator's slowest step."""
+    out: dict[str, Num] = {}
+    for expr in crossing:
+        fluent = _single_fluent(expr)
+        if fluent is not None and not isinstance(values.get(fluent), Fraction):
+            a = expr.terms[((fluent, 1),)]
+            out[fluent] = -expr.terms.get((), Fraction(0)) / a
+    return out
+
+
+def _single_fluent(expr: Poly) -> str | None:
+    """``f`` when ``expr`` is ``a * f + b`` with rational ``a != 0`` and ``b``."""
+    linear = [m for m in expr.terms if m]
+    if len(linear) != 1 or len(linear[0]) != 1 or linear[0][0][1] != 1:
+        return None
+    return linear[0][0][0]
 
 
 def maybe(cond: ir.Condition, state: State) -> bool | None:
@@ -123,13 +152,16 @@ def maybe(cond: ir.Condition, state: State) -> bool | None:
     return None
 
 
-def _candidates(task: ir.Task, state: State, traj: dict[str, UPoly], horizon: Num) -> list[Num]:
-    """Roots of the comparisons that can still matter (Boolean part undecided)."""
+def _candidates(
+    task: ir.Task, state: State, traj: dict[str, UPoly], horizon: Num
+) -> list[tuple[Num, set[Poly]]]:
+    """Roots of the comparisons that can still matter (Boolean part undecided), each
+    with the comparisons' expressions that vanish there."""
     conditions = [e.precondition for e in task.events] + [p.precondition for p in task.processes]
     live = [cond for cond in conditions if maybe(cond, state) is None]
     exprs = {c.expr for cond in live for c in compares_in(cond)}
     moving = set(traj)
-    found: list[Num] = []
+    found: list[tuple[Num, Poly]] = []
     for expr in exprs:
         if not expr.variables() & moving:
             continue
@@ -137,18 +169,20 @@ def _candidates(task: ir.Task, state: State, traj: dict[str, UPoly], horizon: Nu
             path = along(expr, traj, state.values)
         except ZeroDivisionError:  # its guard (divisor != 0) is false on the whole interval
             continue
-        found.extend(roots_in(path.coeffs, 0, horizon))
+        found.extend((root, expr) for root in roots_in(path.coeffs, 0, horizon))
     return _sort_distinct(found)
 
 
-def _sort_distinct(values: list[Num]) -> list[Num]:
+def _sort_distinct(found: list[tuple[Num, Poly]]) -> list[tuple[Num, set[Poly]]]:
     import functools
 
-    ordered = sorted(values, key=functools.cmp_to_key(compare))
-    out: list[Num] = []
-    for v in ordered:
-        if not out or compare(out[-1], v) != 0:
-            out.append(v)
+    ordered = sorted(found, key=functools.cmp_to_key(lambda x, y: compare(x[0], y[0])))
+    out: list[tuple[Num, set[Poly]]] = []
+    for root, expr in ordered:
+        if out and compare(out[-1][0], root) == 0:
+            out[-1][1].add(expr)
+        else:
+            out.append((root, {expr}))
     return out
 
 

@@ -169,9 +169,15 @@ class _Run:
                 raise self.fail("zeno", f"more than {self.max_happenings} happenings (Zeno?)")
             horizon = normalize(target - self.time)
             change = simstep.next_change(self.task, self.state, self.dyn, horizon)
-            tau = horizon if change is None or compare(change, horizon) == 0 else change
-            traj = trajectories(self.dyn.rates, self.state.values)
-            self.state = self.state.with_values(advance(traj, self.state.values, tau))
+            if change is None:
+                traj = trajectories(self.dyn.rates, self.state.values)
+                tau, self.state = (
+                    horizon,
+                    self.state.with_values(advance(traj, self.state.values, horizon)),
+                )
+            else:
+                tau, self.state = change
+                tau = horizon if compare(tau, horizon) == 0 else tau
             self.time = target if tau is horizon else _add(self.time, tau)
             if compare(self.time, target) < 0:
                 happening = self.open_happening()

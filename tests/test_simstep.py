@@ -1,0 +1,35 @@
+"""The continuous step of the validator: a fluent that reaches a threshold at a root is
+given the threshold's exact rational value (the same number as the computed one)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import sympy
+
+from smtplan_amao.poly import Poly
+from smtplan_amao.roots import exact_sign, real_roots
+from smtplan_amao.simstep import _single_fluent, _snapped
+
+X, Y = Poly.var("x"), Poly.var("y")
+
+
+def test_a_crossing_fluent_gets_its_threshold() -> None:
+    one = sympy.sqrt(3 + 2 * sympy.sqrt(2)) - sympy.sqrt(2)  # 1, written as radicals
+    assert not one.is_Rational and exact_sign(one - 1) == 0
+    snapped = _snapped({X - 1}, {"x": one, "y": sympy.sqrt(5)})
+    assert snapped == {"x": Fraction(1)}
+    assert _snapped({2 * X + 3}, {"x": one}) == {"x": Fraction(-3, 2)}
+
+
+def test_only_single_fluent_linear_expressions_snap() -> None:
+    assert _single_fluent(X - 360) == "x"
+    assert _single_fluent(X * Y - 1) is None
+    assert _single_fluent(X * X - 2) is None
+    assert _single_fluent(X + Y) is None
+    assert _snapped({X + Y - 1}, {"x": sympy.sqrt(2), "y": 1 - sympy.sqrt(2)}) == {}
+
+
+def test_a_root_at_zero_is_factored_out() -> None:
+    roots = real_roots([Fraction(0), sympy.sqrt(2), Fraction(1)])
+    assert roots == [-sympy.sqrt(2), Fraction(0)]
