@@ -41,7 +41,13 @@ Semantics, case by case:
   violation (``effect``); reading a fluent without a value is ``undefined``.
 * **Exact numbers.** Times and values are Fraction; after an event at an
   irrational instant (a quadratic crossing such as ``sqrt(5)``) they are exact
-  sympy algebraic numbers, and later roots are found over that number field.
+  sympy algebraic numbers, and later roots are found over that number field. A
+  fluent that reaches a comparison's threshold at a crossing (``a * f + b`` vanishing
+  there) takes the threshold's rational value ``-b / a``, the same number written
+  simply. A sign is decided first by a rigorous interval enclosure
+  (:mod:`smtplan_amao.interval_sign`), exactly (minimal polynomial) only when the
+  enclosure contains zero. Each event at an irrational instant nests the numbers one
+  level deeper, so a long MCUA trace can take minutes to check.
 * **Goal** is checked at the plan's end time (the explicit end, else the last
   step's time), after the actions and cascades there.
 * **Report.** Valid, or the first violation with its time, happening index,
