@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import json
 import resource
-import signal
 import sys
-import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -29,6 +27,7 @@ from .plan_durative import fold
 from .plan_optimize import AUTO_BUDGET_S, TARGETS
 from .planner import Outcome, plan_task
 from .portfolio import plan_portfolio
+from .timebox import timebox
 
 
 def _limit_memory(megabytes: int | None) -> None:
@@ -76,20 +75,12 @@ def _time_guard(limit: float | None, grace: float = 1.0) -> Iterator[None]:
     """``--time-limit`` as a hard limit: the solver's checks watch the deadline, but a
     pure-Python phase (decoding, validating exact algebraic numbers) may not, so an
     alarm ends the run with the out-of-time exit ``grace`` seconds after it."""
-    if limit is None or threading.current_thread() is not threading.main_thread():
+    if limit is None:
         yield
         return
-
-    def expire(signum: int, frame: Any) -> None:
-        raise OutOfTime(f"out of time (the {limit:g} s limit passed outside the solver)")
-
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, limit + grace)
-    try:
+    message = f"out of time (the {limit:g} s limit passed outside the solver)"
+    with timebox(limit + grace, lambda: OutOfTime(message)):
         yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
 
 
 def _progress(verbose: bool, member: str = "") -> Any:

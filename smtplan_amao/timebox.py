@@ -12,7 +12,7 @@ from __future__ import annotations
 import signal
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
@@ -22,17 +22,19 @@ class Expired(Exception):
 
 
 @contextmanager
-def timebox(seconds: float | None) -> Iterator[None]:
-    """Run the block for at most ``seconds`` (None: no limit). Off the main thread,
-    where signals cannot be used, the block runs unboxed."""
+def timebox(
+    seconds: float | None, expired: Callable[[], BaseException] = Expired
+) -> Iterator[None]:
+    """Run the block for at most ``seconds`` (None: no limit), then raise ``expired()``.
+    Off the main thread, where signals cannot be used, the block runs unboxed."""
     if seconds is None or threading.current_thread() is not threading.main_thread():
         yield
         return
     if seconds <= 0:
-        raise Expired()
+        raise expired()
 
     def expire(signum: int, frame: Any) -> None:
-        raise Expired()
+        raise expired()
 
     began = time.monotonic()
     previous = signal.signal(signal.SIGALRM, expire)

@@ -61,3 +61,10 @@ def test_an_earlier_outer_alarm_still_fires() -> None:
             time.sleep(10)
     finally:
         _clear(previous)
+
+
+def test_the_exception_raised_can_be_chosen() -> None:
+    with pytest.raises(_Outer), timebox(0.2, _Outer):
+        time.sleep(10)
+    with pytest.raises(_Outer), timebox(0, _Outer):
+        pass
