@@ -175,15 +175,12 @@ class _Run:
                 raise self.fail("zeno", f"more than {self.max_happenings} happenings (Zeno?)")
             horizon = normalize(target - self.time)
             change = simstep.next_change(self.task, self.state, self.dyn, horizon)
-            if change is None:
+            if change is None:  # nothing switches before the target: flow there
                 traj = trajectories(self.dyn.rates, self.state.values)
-                tau, self.state = (
-                    horizon,
-                    self.state.with_values(advance(traj, self.state.values, horizon)),
-                )
-            else:
-                tau, self.state = change
-                tau = horizon if compare(tau, horizon) == 0 else tau
+                change = horizon, self.state.with_values(advance(traj, self.state.values, horizon))
+            tau, self.state = change
+            if compare(tau, horizon) == 0:
+                tau = horizon  # the target itself (``self.time`` is then set to it exactly)
             self.time = target if tau is horizon else _add(self.time, tau)
             if compare(self.time, target) < 0:
                 happening = self.open_happening()
