@@ -214,14 +214,21 @@ class HappeningEncoder:
     ) -> None:
         """``act_p`` iff the precondition of ``p`` holds just after now, under ``motion``.
 
-        No self-support: a comparison of the precondition's top-level conjunction that is
-        false now must become true under the motion of the *other* processes (the
-        validator settles activities from the exact truth, so a process at its own strict
-        threshold, e.g. gravity at exactly 180, stays off unless something else moves)."""
-        for proc in self.task.processes if procs is None else procs:
+        The validator settles activities from the exact truth: with ``activity_rounds``
+        the activities are also those its rounds reach from there (:meth:`from_exact`).
+        Without: no self-support, a comparison of the precondition's top-level
+        conjunction that is false now must become true under the motion of the *other*
+        processes (gravity at exactly its strict threshold 180 stays off unless something
+        else moves)."""
+        procs = list(self.task.processes) if procs is None else procs
+        reached = self.from_exact(acts, state, procs)
+        for proc in procs:
             sym = act_symbol(proc)
             right = self.conds.holds(proc.precondition, state, motion)
             self.require(self.b.iff(acts[sym], right))
+            if reached is not None:
+                self.require(self.b.iff(acts[sym], reached[sym]))
+                continue
             own = self._own_comparisons(proc)
             if own:
                 others = motion.without(sym)
@@ -230,6 +237,28 @@ class HappeningEncoder:
                         [self.conds.holds(cmp, state), self.conds.holds(cmp, state, others)]
                     )
                     self.require(self.b.implies(acts[sym], support))
+
+    def from_exact(
+        self, acts: dict[str, Term], state: SymState, procs: list[ir.GroundProcess]
+    ) -> dict[str, Term] | None:
+        """The activities of ``procs`` after ``activity_rounds`` of the validator's
+        settling (``simstep.settle``): first the preconditions' exact truth, then each
+        round their right limits under the motion of the round before. Equating them
+        with the fixpoint (``define_acts``) means the validator's rounds reach it within
+        that many steps: a self-sustaining activation is excluded. None when the switch
+        is off or no precondition of ``procs`` can depend on the motion."""
+        rounds = self.config.activity_rounds
+        moving = [p for p in procs if self._motion_dependent(p.precondition)]
+        if rounds == 0 or not moving:
+            return None
+        reached = dict(acts)
+        for proc in procs:
+            reached[act_symbol(proc)] = self.conds.holds(proc.precondition, state)
+        for _ in range(rounds):
+            motion = Motion(self.field, reached, self.derivs, self.config.max_taylor_degree)
+            step = {act_symbol(p): self.conds.holds(p.precondition, state, motion) for p in procs}
+            reached = {**reached, **step}
+        return reached
 
     def _own_comparisons(self, proc: ir.GroundProcess) -> list[ir.Compare]:
         """Top-level comparisons of the precondition over fluents the process itself moves."""

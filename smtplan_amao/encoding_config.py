@@ -43,6 +43,7 @@ class EncodingConfig:
     wrap_in_interval: bool = True  # an interval may carry one wrap of each wrap fluent
     settle_rounds: int = 0  # re-settlings after Boolean process effects that steer activity
     settle_on_rejection: bool = True  # ... 1 from bound 0 on once the validator rejects a model
+    activity_rounds: int = 0  # activities also as the validator's rounds from exact truth
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
 
@@ -65,6 +66,8 @@ class EncodingConfig:
             )
         if self.settle_rounds < 0:
             raise InputError("settle_rounds must not be negative")
+        if self.activity_rounds < 0:
+            raise InputError("activity_rounds must not be negative")
         if self.restarts not in ("off", "nonlinear", "always"):
             raise InputError(
                 "unknown restarts mode", expected="off, nonlinear or always", found=self.restarts

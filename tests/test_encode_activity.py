@@ -1,0 +1,55 @@
+"""Process activity as the validator settles it: rounds from the exact truth.
+
+The fixture ``mutual`` (``tests/fixtures/activity/``): two processes need ``x > 0`` and
+both raise ``x``. At ``x = 0`` the pair is a fixpoint of "holds just after now under the
+motion it induces", but the validator starts from the exact truth and leaves both off.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from smtplan_amao.decode import RejectedModel
+from smtplan_amao.encoding_config import EncodingConfig, get_preset
+from smtplan_amao.errors import InputError
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.planner import plan_task
+from smtplan_amao.validate import validate
+
+from .conftest import FIXTURES
+
+ACTIVITY = FIXTURES / "activity"
+
+
+def task_of(problem: str):
+    return load_task(ACTIVITY / "mutual-domain.pddl", ACTIVITY / f"{problem}-problem.pddl")
+
+
+def test_without_rounds_a_self_sustaining_activation_reaches_the_validator() -> None:
+    with pytest.raises(RejectedModel, match="goal does not hold"):
+        plan_task(task_of("idle"), EncodingConfig(activity_rounds=0), bounds=range(0, 4))
+
+
+@pytest.mark.parametrize("rounds", [1, 2])
+def test_rounds_from_the_exact_truth_exclude_it(rounds: int) -> None:
+    outcome = plan_task(task_of("idle"), EncodingConfig(activity_rounds=rounds), bounds=range(4))
+    assert outcome.status == "no-plan-in-bound"
+    assert outcome.rejected == []
+
+
+@pytest.mark.parametrize("rounds", [1, 2])
+def test_a_real_start_is_still_found_and_validates(rounds: int) -> None:
+    task = task_of("kick")
+    outcome = plan_task(task, EncodingConfig(activity_rounds=rounds), bounds=range(4))
+    assert outcome.status == "plan" and outcome.rejected == []
+    assert validate(task, outcome.plan).valid
+    assert [s.action for s in outcome.plan.steps] == ["(kick)"]
+
+
+def test_the_preset_names_the_switch() -> None:
+    assert get_preset("activity-rounds").activity_rounds == 2
+
+
+def test_negative_rounds_are_an_input_error() -> None:
+    with pytest.raises(InputError, match="activity_rounds"):
+        EncodingConfig(activity_rounds=-1)
