@@ -149,6 +149,15 @@ def types_compatible(domain: Domain, actual: tuple[str, ...], wanted: tuple[str,
     return all(supertypes(domain, t) & set(wanted) for t in actual)
 
 
+def types_overlap(domain: Domain, actual: tuple[str, ...], wanted: tuple[str, ...]) -> bool:
+    """Whether some type is below both an actual and a wanted type: objects of it fit."""
+    candidates = set(domain.types) | set(actual) | set(wanted)
+    return any(
+        supertypes(domain, t) & set(actual) and supertypes(domain, t) & set(wanted)
+        for t in candidates
+    )
+
+
 def check_declared_types(domain: Domain, params: list[Param], ctx: Context) -> None:
     for p in params:
         for t in p.types:

@@ -15,6 +15,7 @@ from .read_common import (
     head_of,
     read_typed_list,
     types_compatible,
+    types_overlap,
 )
 from .sexp import SAtom, SExpr, SList
 
@@ -68,11 +69,20 @@ def read_args(node: SList, sig: S.Signature, ctx: Context, scope: Scope) -> tupl
     for arg_node, param in zip(args, sig.params, strict=True):
         name, types = read_term(arg_node, ctx, scope)
         if not types_compatible(scope.domain, types, param.types):
-            raise ctx.error(
-                f"type mismatch for argument {param.name} of '{sig.name}'",
-                arg_node,
-                expected=f"type {' or '.join(param.types)}",
-                found=f"'{name}' of type {' or '.join(types)}",
+            wanted, given = " or ".join(param.types), " or ".join(types)
+            if not types_overlap(scope.domain, types, param.types):
+                raise ctx.error(
+                    f"type mismatch for argument {param.name} of '{sig.name}'",
+                    arg_node,
+                    expected=f"type {wanted}",
+                    found=f"'{name}' of type {given}",
+                )
+            # a wider type than declared, as published domains often write: objects of
+            # both types fit, the others give atoms the domain never meant (harmless)
+            ctx.warn(
+                f"argument {param.name} of '{sig.name}' is declared {wanted}; '{name}' has"
+                f" the wider type {given}",
+                arg_node.pos,
             )
         names.append(name)
     return tuple(names)

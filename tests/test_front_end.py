@@ -263,3 +263,20 @@ def test_trailing_close_paren_is_a_warning(write):
     assert f"{domain}:{where}: warning: ')' too many after the end of the domain ignored" in [
         str(w) for w in warnings
     ]
+
+
+WIDER = """(define (domain w) (:requirements :typing)
+  (:types thing - object box ball - thing)
+  (:predicates (on ?x - thing) (hot ?b - box))
+  (:action heat :parameters (?x - thing) :precondition (on ?x) :effect (hot ?x)))"""
+WIDER_PROBLEM = """(define (problem w1) (:domain w) (:objects b - box c - ball)
+  (:init (on b)) (:goal (hot b)))"""
+
+
+def test_a_wider_argument_type_that_overlaps_is_a_warning(write):
+    """``?x - thing`` given to ``(hot ?b - box)``: boxes fit, so it is read with a warning;
+    disjoint types (``plane`` for ``link``) stay an error (BAD_DOMAINS)."""
+    warnings = []
+    task = load_task(write("d.pddl", WIDER), write("p.pddl", WIDER_PROBLEM), warnings)
+    assert any("declared box; '?x' has the wider type thing" in w.message for w in warnings)
+    assert "(heat b)" in [a.name for a in task.actions]
