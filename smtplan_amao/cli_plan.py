@@ -17,8 +17,10 @@ from typing import Any
 
 import click
 
+from . import ir
 from .backend_registry import BACKENDS
 from .deepen import BoundRecord
+from .encode_flows import polynomial_part
 from .encoding_config import EncodingConfig, get_preset, presets
 from .errors import InputError, OutOfTime
 from .pipeline import load_task, timed
@@ -27,6 +29,7 @@ from .plan_durative import fold
 from .plan_optimize import AUTO_BUDGET_S, TARGETS
 from .planner import Outcome, plan_task
 from .portfolio import plan_portfolio
+from .read_common import Warning_
 from .timebox import timebox
 
 
@@ -139,11 +142,31 @@ def _message(out: Outcome, bound_max: int) -> str:
             more = "" if len(checked) < 6 else f", ..., {checked[-1]}"
             return f"no plan at the bounds checked ({shown}{more})"
         return f"no plan with at most {bound_max} happenings"
+    if out.status == "no-plan-inactive":
+        return (
+            f"unsupported PDDL+ feature: no plan with at most {bound_max} happenings keeps"
+            f" inactive the processes whose flows are not polynomial in time ({out.reason}),"
+            " and plans that start them are not searched"
+        )
     if out.status == "out-of-time":
         return "out of time" + (f" ({out.reason})" if out.reason else "")
     if out.status == "out-of-memory":
         return "out of memory" + (f" ({out.reason})" if out.reason else "")
     return f"internal error: the solver gave up ({out.reason or 'unknown'})"
+
+
+def _inactive_warnings(task: ir.Task, configs: list[EncodingConfig]) -> list[Warning_]:
+    """Name every process whose flow the encoding cannot integrate and keeps inactive."""
+    if all(c.non_polynomial == "refuse" for c in configs):
+        return []
+    return [
+        Warning_(
+            f"process {proc.name} is kept inactive in every plan searched (a plan that needs"
+            f" it is not found): {reason.message}",
+            reason.position,
+        )
+        for proc, reason in polynomial_part(task)[1]
+    ]
 
 
 @click.command("plan")
@@ -191,7 +214,7 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
     warnings: list = []
     timings: dict[str, float] = {}
     task = load_task(domain, problem, warnings, timings)
-    print_warnings(warnings)
+    print_warnings(warnings + _inactive_warnings(task, configs))
     verbose = opts["verbose"]
     _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
 

@@ -61,6 +61,8 @@ def validate(
         click.echo("warning: our validator and VAL disagree (see README, 'VAL')", err=True)
     if verbose:
         click.echo("passes: " + ", ".join(f"{k} {v:.3f}s" for k, v in timings.items()), err=True)
+    if report.failure is not None and report.failure.kind == "unsupported":
+        ctx.exit(ExitCode.UNSUPPORTED)  # not a verdict on the plan: it could not be simulated
     ctx.exit(ExitCode.OK if report.valid else ExitCode.PLAN_INVALID)
 
 

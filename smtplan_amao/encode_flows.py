@@ -10,11 +10,12 @@ the chain; a flow whose series does not stop (exponential motion) is unsupported
 
 from __future__ import annotations
 
+from dataclasses import replace
 from fractions import Fraction
 from math import factorial
 
 from .errors import UnsupportedFeature
-from .ir import GroundProcess, RateTerm
+from .ir import GroundProcess, RateTerm, Task
 from .poly import Monomial, Poly
 
 ACT = "@act:"
@@ -76,36 +77,78 @@ def trajectory(g: Poly, field: dict[str, Poly], max_degree: int) -> Poly:
     )
 
 
+Step = tuple[str, RateTerm, GroundProcess]  # a fluent, the rate term that moves it, its process
+
+
 def check_polynomial(processes: tuple[GroundProcess, ...]) -> None:
     """Flows are polynomial in time exactly when no fluent's rate depends, through the
     chain of rates, on that fluent itself (x' = -k x is exponential, v' = -c v^2 is
     not polynomial, a rotation x' = y, y' = -x is trigonometric): name such a cycle."""
-    reads: dict[str, list[tuple[str, RateTerm, GroundProcess]]] = {}
+    cycle = rate_cycle(processes)
+    if cycle is not None:
+        raise cycle_error(cycle)
+
+
+def non_polynomial(
+    processes: tuple[GroundProcess, ...],
+) -> list[tuple[GroundProcess, UnsupportedFeature]]:
+    """The processes whose removal leaves polynomial flows (those on a rate cycle, cycle
+    after cycle), each with the reason: the flows the encoding cannot integrate."""
+    frozen: dict[str, tuple[GroundProcess, UnsupportedFeature]] = {}
+    while (cycle := rate_cycle(tuple(p for p in processes if p.name not in frozen))) is not None:
+        reason = cycle_error(cycle)
+        for _, _, proc in cycle:
+            frozen.setdefault(proc.name, (proc, reason))
+    return list(frozen.values())
+
+
+def polynomial_part(task: Task) -> tuple[Task, list[tuple[GroundProcess, UnsupportedFeature]]]:
+    """The task with the rates of its :func:`non_polynomial` processes removed, and those
+    processes. The encoding keeps them inactive throughout (their preconditions false on
+    every interval), so only their flows are left out: a plan that never starts them is
+    exact, one that needs them is not searched."""
+    frozen = non_polynomial(task.processes)
+    if not frozen:
+        return task, []
+    names = {p.name for p, _ in frozen}
+    procs = tuple(replace(p, rates=()) if p.name in names else p for p in task.processes)
+    return replace(task, processes=procs), frozen
+
+
+def rate_cycle(processes: tuple[GroundProcess, ...]) -> list[Step] | None:
+    """A chain of rates leading from a fluent back to it, if there is one."""
+    reads: dict[str, list[Step]] = {}
     for proc in processes:
         for term in proc.rates:
             for var in sorted(term.rate.variables()):
                 reads.setdefault(term.fluent, []).append((var, term, proc))
     state: dict[str, int] = {}  # 1: on the current path, 2: done
 
-    def visit(f: str, path: list[tuple[str, RateTerm, GroundProcess]]) -> None:
+    def visit(f: str, path: list[Step]) -> list[Step] | None:
         state[f] = 1
         for var, term, proc in reads.get(f, []):
             step = [*path, (f, term, proc)]
             if state.get(var) == 1:
-                _cycle(step[next(i for i, s in enumerate(step) if s[0] == var) :])
+                return step[next(i for i, s in enumerate(step) if s[0] == var) :]
             if var in reads and not state.get(var):
-                visit(var, step)
+                found = visit(var, step)
+                if found is not None:
+                    return found
         state[f] = 2
+        return None
 
     for fluent in sorted(reads):
         if not state.get(fluent):
-            visit(fluent, [])
+            found = visit(fluent, [])
+            if found is not None:
+                return found
+    return None
 
 
-def _cycle(steps: list[tuple[str, RateTerm, GroundProcess]]) -> None:
+def cycle_error(steps: list[Step]) -> UnsupportedFeature:
     names = " <- ".join(f for f, _, _ in steps) + f" <- {steps[0][0]}"
     first = steps[0]
-    raise UnsupportedFeature(
+    return UnsupportedFeature(
         "a continuous flow that is not polynomial in time (a rate depends on the fluent it"
         f" changes: {names}; in {first[2].name})",
         position=first[1].pos,

@@ -20,7 +20,7 @@ from .backend_registry import Backend
 from .encode_cascade import cascade, unique
 from .encode_cone import cond_vars, cone_of_influence, effect_writes, reads
 from .encode_effects import apply_guarded
-from .encode_flows import act_symbol, check_polynomial, vector_field
+from .encode_flows import act_symbol, check_polynomial, polynomial_part, vector_field
 from .encode_order import HappeningVars, order_after, separate
 from .encode_terms import Conditions, Motion, SymState, smt_name
 from .encode_zero import ZeroCrossing
@@ -43,6 +43,11 @@ class HappeningEncoder:
         self.task = cone_of_influence(task, also) if config.cone_of_influence else task
         self.config, self.b = config, backend
         self.conds = Conditions(backend, dict(task.static_values))
+        # processes whose flow has no polynomial closed form: forced inactive everywhere
+        self.frozen: frozenset[str] = frozenset()
+        if config.non_polynomial == "inactive":
+            self.task, frozen = polynomial_part(self.task)
+            self.frozen = frozenset(act_symbol(p) for p, _ in frozen)
         check_polynomial(self.task.processes)
         self.field = vector_field(self.task.processes)
         self.zero = ZeroCrossing(self, self.task, self.field, config)
@@ -221,6 +226,8 @@ class HappeningEncoder:
         processes (gravity at exactly its strict threshold 180 stays off unless something
         else moves)."""
         procs = list(self.task.processes) if procs is None else procs
+        for sym in sorted(self.frozen & set(acts)):
+            self.require(self.b.not_(acts[sym]))
         reached = self.from_exact(acts, state, procs)
         for proc in procs:
             sym = act_symbol(proc)

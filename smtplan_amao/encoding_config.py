@@ -43,6 +43,7 @@ class EncodingConfig:
     wrap_in_interval: bool = True  # an interval may carry one wrap of each wrap fluent
     settle_rounds: int = 0  # re-settlings after Boolean process effects that steer activity
     settle_on_rejection: bool = True  # ... 1 from bound 0 on once the validator rejects a model
+    non_polynomial: str = "inactive"  # processes with flows not polynomial: kept off, or "refuse"
     activity_rounds: int = 0  # activities also as the validator's rounds from exact truth
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
@@ -85,6 +86,12 @@ class EncodingConfig:
                 "min_separation separates actions, so it needs one action per happening",
                 expected="actions_per_happening = 1",
                 found=f"actions_per_happening = {self.actions_per_happening}",
+            )
+        if self.non_polynomial not in ("inactive", "refuse"):
+            raise InputError(
+                "unknown non_polynomial mode",
+                expected="inactive or refuse",
+                found=self.non_polynomial,
             )
         if self.zero_crossing not in ("guarded", "all"):
             raise InputError(

@@ -14,7 +14,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import ir
-from .encode_flows import vector_field
+from .encode_flows import polynomial_part, vector_field
 from .encode_wrap import Wrap, find_wraps, settles_in_range
 from .evaluate import compare_holds, show_condition
 from .roots import exact_sign
@@ -23,7 +23,8 @@ from .simplify import conjuncts
 
 def unreachable_goal(task: ir.Task, max_degree: int) -> str | None:
     """Why the goal cannot hold in any settled state (None when this check sees no reason)."""
-    wraps = find_wraps(task, vector_field(task.processes), max_degree)
+    moving = polynomial_part(task)[0].processes  # a wrap fluent moves polynomially
+    wraps = find_wraps(task, vector_field(moving), max_degree)
     for item in conjuncts(task.goal):
         if not isinstance(item, ir.Compare) or len(item.expr.variables()) != 1:
             continue

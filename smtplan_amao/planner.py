@@ -15,6 +15,7 @@ from . import ir
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode
 from .deepen import BoundRecord, deepen, remaining
+from .encode_flows import ACT
 from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
 from .errors import ExitCode
@@ -34,6 +35,7 @@ from .validate import ValidationReport
 STATUS_CODES = {
     "plan": ExitCode.OK,
     "no-plan-in-bound": ExitCode.NO_PLAN_IN_BOUND,
+    "no-plan-inactive": ExitCode.UNSUPPORTED,  # none that keeps the frozen processes off
     "out-of-time": ExitCode.OUT_OF_TIME,
     "out-of-memory": ExitCode.OUT_OF_MEMORY,
     "solver-unknown": ExitCode.INTERNAL_ERROR,
@@ -135,6 +137,10 @@ def _plan_task(
                 )
                 exc.rejected, exc.cone_dropped = out.rejected, _cone_dropped(task, enc.task)
                 raise exc
+            if enc.frozen:  # not a proof: plans that start those processes were not searched
+                out.status = "no-plan-inactive"
+                names = sorted(s.removeprefix(ACT) for s in enc.frozen)
+                out.reason = ", ".join(names)
             return out
         n = result.bound
         start = time.perf_counter()

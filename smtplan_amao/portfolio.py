@@ -23,7 +23,14 @@ from .encoding_config import EncodingConfig
 from .errors import ExitCode, InputError, SmtplanError
 from .planner import Outcome
 
-RANK = {"plan": 0, "no-plan-in-bound": 1, "solver-unknown": 2, "out-of-time": 3, "out-of-memory": 4}
+RANK = {
+    "plan": 0,
+    "no-plan-in-bound": 1,
+    "no-plan-inactive": 2,
+    "solver-unknown": 3,
+    "out-of-time": 4,
+    "out-of-memory": 5,
+}
 Run = Callable[[EncodingConfig], Outcome]
 
 

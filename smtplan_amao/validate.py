@@ -60,6 +60,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import ir, simstep
+from .errors import UnsupportedFeature
 from .evaluate import (
     EffectConflict,
     State,
@@ -215,6 +216,8 @@ def simulate(
         failure = run.fail("undefined", exc.message).failure
     except ZeroDivisionError:  # PDDL: a quotient by zero has no value
         failure = run.fail("undefined", "an expression divides by zero").failure
+    except UnsupportedFeature as exc:  # a process whose flow has no exact closed form
+        failure = run.fail("unsupported", f"cannot simulate exactly: {exc.message}").failure
     except _Stop as stop:
         failure = stop.failure
     return ValidationReport(plan, run.trace, run.state, failure, end)

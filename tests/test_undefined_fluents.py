@@ -48,7 +48,12 @@ def test_an_exponential_flow_is_named_with_its_place(write) -> None:
     domain = write("d.pddl", LEAK)
     problem = write("p.pddl", "(define (problem l1) (:domain leak) (:init (open) (= (heat) 10))"
                     " (:goal (done)))")  # fmt: skip
+    task = load_task(domain, problem)
+    refuse = EncodingConfig(non_polynomial="refuse")
     with pytest.raises(UnsupportedFeature) as info:
-        plan_task(load_task(domain, problem), EncodingConfig(), bounds=range(0, 3))
+        plan_task(task, refuse, bounds=range(0, 3))
     text = str(info.value)
     assert text.startswith(f"{domain}:5:") and "(heat) <- (heat)" in text and "(leak)" in text
+    # by default the leak is kept inactive, and it is active from the start: unsupported
+    outcome = plan_task(task, EncodingConfig(), bounds=range(0, 3))
+    assert outcome.status == "no-plan-inactive" and outcome.reason == "(leak)"

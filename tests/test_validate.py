@@ -6,7 +6,6 @@ import pytest
 import sympy
 
 from smtplan_amao import ir
-from smtplan_amao.errors import UnsupportedFeature
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import Plan, PlanStep, parse_plan, read_plan
 from smtplan_amao.poly import Poly
@@ -231,10 +230,13 @@ def test_simulate_prefix_until():
     assert result.valid and result.final_state.values[X] == 6
 
 
-def test_non_polynomial_flow_is_unsupported():
+def test_non_polynomial_flow_is_reported_as_not_simulable():
     grow = ir.GroundProcess("(grow)", ir.TRUE, (ir.RateTerm(X, Poly.var(X)),))
-    with pytest.raises(UnsupportedFeature, match="no polynomial closed form"):
-        validate(make_task(processes=[grow], init={X: Fraction(1)}), Plan(end_time=Fraction(1)))
+    report = validate(
+        make_task(processes=[grow], init={X: Fraction(1)}), Plan(end_time=Fraction(1))
+    )
+    assert report.failure is not None and report.failure.kind == "unsupported"
+    assert "no polynomial closed form" in report.describe()
 
 
 def test_report_json_has_exact_and_float_times():
