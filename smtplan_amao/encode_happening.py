@@ -13,6 +13,7 @@ assumption literal ``end_n``. See ``encodings/README.md`` for the switches.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from . import ir
@@ -76,6 +77,8 @@ class HappeningEncoder:
             [e for v in sorted(writes) for e in self.readers.get(v, [])] + self.moved
         )
         self.derivs: dict = {}
+        # every settling encoded without the rounds from the exact truth, to add them later
+        self.settlings: list[tuple[dict[str, Term], SymState, list[ir.GroundProcess]]] = []
 
     # -- bookkeeping ------------------------------------------------------------
     def require(self, term: Term) -> None:
@@ -229,6 +232,8 @@ class HappeningEncoder:
         for sym in sorted(self.frozen & set(acts)):
             self.require(self.b.not_(acts[sym]))
         reached = self.from_exact(acts, state, procs)
+        if reached is None:
+            self.settlings.append((acts, state, procs))
         for proc in procs:
             sym = act_symbol(proc)
             right = self.conds.holds(proc.precondition, state, motion)
@@ -244,6 +249,21 @@ class HappeningEncoder:
                         [self.conds.holds(cmp, state), self.conds.holds(cmp, state, others)]
                     )
                     self.require(self.b.implies(acts[sym], support))
+
+    def settle_from_exact(self, rounds: int) -> bool:
+        """Switch ``activity_rounds`` on now: for every settling encoded so far (an
+        incremental solver only gains constraints) and every one to come. False when it
+        is on already or ``rounds`` is 0."""
+        if self.config.activity_rounds or not rounds:
+            return False
+        self.config = replace(self.config, activity_rounds=rounds)
+        for acts, state, procs in self.settlings:
+            reached = self.from_exact(acts, state, procs)
+            for proc in procs if reached is not None else []:
+                sym = act_symbol(proc)
+                self.require(self.b.iff(acts[sym], reached[sym]))
+        self.settlings.clear()
+        return True
 
     def from_exact(
         self, acts: dict[str, Term], state: SymState, procs: list[ir.GroundProcess]

@@ -45,6 +45,7 @@ class EncodingConfig:
     settle_on_rejection: bool = True  # ... 1 from bound 0 on once the validator rejects a model
     non_polynomial: str = "inactive"  # processes with flows not polynomial: kept off, or "refuse"
     activity_rounds: int = 0  # activities also as the validator's rounds from exact truth
+    rounds_on_rejection: int = 2  # ... switched on in place once the validator rejects a model
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
 
@@ -67,8 +68,8 @@ class EncodingConfig:
             )
         if self.settle_rounds < 0:
             raise InputError("settle_rounds must not be negative")
-        if self.activity_rounds < 0:
-            raise InputError("activity_rounds must not be negative")
+        if self.activity_rounds < 0 or self.rounds_on_rejection < 0:
+            raise InputError("activity_rounds and rounds_on_rejection must not be negative")
         if self.restarts not in ("off", "nonlinear", "always"):
             raise InputError(
                 "unknown restarts mode", expected="off, nonlinear or always", found=self.restarts

@@ -206,7 +206,13 @@ def _decode_some_model(
         except (NoRationalSchedule, RejectedModel) as exc:
             if isinstance(exc, RejectedModel):
                 rejected.append(str(exc))
-            block_pattern(enc, n)
+            # the first rejection: activities settled as the validator does, from the
+            # exact truth, may keep these actions with other times; else exclude them
+            strengthened = isinstance(exc, RejectedModel) and enc.settle_from_exact(
+                enc.config.rounds_on_rejection
+            )
+            if not strengthened:
+                block_pattern(enc, n)
             if enc.b.check([enc.end_literal(n)], remaining(deadline)) != "sat":
                 return None
     return None

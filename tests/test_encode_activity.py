@@ -53,3 +53,32 @@ def test_the_preset_names_the_switch() -> None:
 def test_negative_rounds_are_an_input_error() -> None:
     with pytest.raises(InputError, match="activity_rounds"):
         EncodingConfig(activity_rounds=-1)
+
+
+def test_the_rounds_can_be_added_in_place_to_an_incremental_solver() -> None:
+    """What the planner does after the first rejected model: the formula of the bounds
+    already built gains the rounds, and the self-sustaining model is gone."""
+    from smtplan_amao.backend_registry import make_backend
+    from smtplan_amao.encode_happening import HappeningEncoder
+
+    enc = HappeningEncoder(task_of("idle"), EncodingConfig(), make_backend("z3"))
+    for _ in range(3):
+        enc.extend()
+    assert enc.b.check([enc.end_literal(2)], None) == "sat"  # x rises by itself
+    assert enc.settle_from_exact(2) and not enc.settle_from_exact(2)
+    assert enc.b.check([enc.end_literal(2)], None) == "unsat"
+    enc.extend()  # later layers have the rounds from the start
+    assert enc.b.check([enc.end_literal(3)], None) == "unsat"
+
+
+def test_by_default_a_rejected_model_switches_the_rounds_on() -> None:
+    """After the first rejection no self-sustaining model is left; without the switch
+    each one is excluded by its actions alone and the next bound offers another."""
+    with pytest.raises(RejectedModel) as once:
+        plan_task(task_of("idle"), EncodingConfig(), bounds=range(4))
+    with pytest.raises(RejectedModel) as again:
+        plan_task(task_of("idle"), EncodingConfig(rounds_on_rejection=0), bounds=range(4))
+    assert len(once.value.rejected) == 1 < len(again.value.rejected)
+    task = task_of("kick")
+    outcome = plan_task(task, EncodingConfig(), bounds=range(4))
+    assert outcome.status == "plan" and validate(task, outcome.plan).valid
