@@ -2,13 +2,14 @@
 
 One encoder grows layer by layer; at bound ``n`` the solver is asked for the goal under
 the assumption ``end_n``. With ``incremental`` the same solver keeps every layer;
-otherwise a fresh solver receives the whole formula at each bound.
+otherwise a fresh solver receives the whole formula at each bound. With ``lookahead``
+the bounds are checked in time slices (:func:`leapfrog`).
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -32,47 +33,123 @@ class SearchResult:
     status: str  # sat, unsat (no plan within bound-max), unknown (out of time)
     bound: int | None
     records: list[BoundRecord] = field(default_factory=list)
+    open_below: list[int] = field(default_factory=list)  # bounds under ``bound`` not refuted
 
 
 def deepen(
     enc: HappeningEncoder,
-    bounds: range,
+    bounds: Sequence[int],
     deadline: float | None,
     emit_dir: Path | None = None,
     on_bound: Callable[[BoundRecord], None] | None = None,
     measure: bool = False,
 ) -> SearchResult:
     """Check bounds in order; the first satisfiable one wins (its model stays loaded)."""
+    if enc.config.lookahead:
+        return leapfrog(enc, bounds, deadline, emit_dir, on_bound, measure)
     result = SearchResult("unsat", None)
     for n in bounds:
         start = time.perf_counter()
-        while len(enc.happenings) <= n:
-            enc.extend()
-        lit = enc.end_literal(n)
-        if not enc.config.incremental:
-            enc.b.reset()
-            for term in enc.constraints:
-                enc.b.constrain(term)
-        if emit_dir is not None:
-            emit_dir.mkdir(parents=True, exist_ok=True)
-            (emit_dir / f"bound-{n:03d}.smt2").write_text(enc.b.to_smt2([lit]))
+        lit = _prepare(enc, n, emit_dir)
         encoded = time.perf_counter()
-        if deadline is not None and time.time() >= deadline:
-            enc.b.reason = "time limit reached while encoding"
+        if _out_of_time(enc, deadline):
             result.status = "unknown"
             return result
         previous = result.records[-1].solve_s if result.records else None
         answer = check_with_restarts(enc, lit, deadline, previous)
         record = BoundRecord(n, answer, encoded - start, time.perf_counter() - encoded)
-        if measure:
-            record.variables, record.assertions = enc.b.size()
-        result.records.append(record)
-        if on_bound is not None:
-            on_bound(record)
+        _finish(enc, record, result, on_bound, measure)
         if answer != "unsat":
             result.status, result.bound = answer, n
             return result
     return result
+
+
+def leapfrog(
+    enc: HappeningEncoder,
+    bounds: Sequence[int],
+    deadline: float | None,
+    emit_dir: Path | None = None,
+    on_bound: Callable[[BoundRecord], None] | None = None,
+    measure: bool = False,
+) -> SearchResult:
+    """Satisficing deepening in time slices: the lowest open bound and the ``lookahead``
+    bounds above it take turns, lowest first, each check limited to that bound's slice
+    (``lookahead_base_s``, doubled after each of its time-outs), until one is
+    satisfiable. A refuted bound leaves the window; an open one keeps its place, its
+    next check starts afresh (the solver keeps what it learnt). Refuting a bound often
+    costs far more than satisfying the next (the reason for Rintanen's schedules), but
+    the reported bound need not be the least: the bounds below it that no check refuted
+    are ``open_below``."""
+    result = SearchResult("unsat", None)
+    todo, records, slices = list(bounds), {}, {}
+    while todo:
+        for n in todo[: enc.config.lookahead + 1]:
+            start = time.perf_counter()
+            lit = _prepare(enc, n, emit_dir if n not in records else None)
+            encoded = time.perf_counter()
+            if _out_of_time(enc, deadline):
+                result.status = "unknown"
+                result.records += [r for m, r in records.items() if m in todo and m != n]
+                return result
+            budget = slices.setdefault(n, enc.config.lookahead_base_s)
+            left = remaining(deadline)
+            answer = enc.b.check([lit], budget if left is None else min(budget, left))
+            record = records.setdefault(n, BoundRecord(n, answer, 0.0, 0.0))
+            record.result = answer
+            record.encode_s += encoded - start
+            record.solve_s += time.perf_counter() - encoded
+            if answer == "unknown" and _timed_out(enc) and not _out_of_time(enc, deadline):
+                slices[n] = 2 * budget  # its turn again after the others'
+                continue
+            _finish(enc, record, result, on_bound, measure)
+            if answer == "unsat":
+                todo.remove(n)
+                continue
+            result.status, result.bound = answer, n
+            result.open_below = [m for m in todo if m < n]
+            return result
+    return result
+
+
+def _prepare(enc: HappeningEncoder, n: int, emit_dir: Path | None) -> object:
+    """Layers up to bound ``n``, the solver ready, the SMT-LIB2 written: the goal literal."""
+    while len(enc.happenings) <= n:
+        enc.extend()
+    lit = enc.end_literal(n)
+    if not enc.config.incremental:
+        enc.b.reset()
+        for term in enc.constraints:
+            enc.b.constrain(term)
+    if emit_dir is not None:
+        emit_dir.mkdir(parents=True, exist_ok=True)
+        (emit_dir / f"bound-{n:03d}.smt2").write_text(enc.b.to_smt2([lit]))
+    return lit
+
+
+def _out_of_time(enc: HappeningEncoder, deadline: float | None) -> bool:
+    if deadline is not None and time.time() >= deadline:
+        enc.b.reason = enc.b.reason or "time limit reached while encoding"
+        return True
+    return False
+
+
+def _timed_out(enc: HappeningEncoder) -> bool:
+    return any(w in (enc.b.reason or "") for w in ("timeout", "canceled"))
+
+
+def _finish(
+    enc: HappeningEncoder,
+    record: BoundRecord,
+    result: SearchResult,
+    on_bound: Callable[[BoundRecord], None] | None,
+    measure: bool,
+) -> None:
+    if measure:
+        record.variables, record.assertions = enc.b.size()
+    result.records.append(record)
+    if on_bound is not None:
+        on_bound(record)
 
 
 def remaining(deadline: float | None) -> float | None:
@@ -104,7 +181,7 @@ def check_with_restarts(
     while True:
         left = remaining(deadline)
         answer = b.check([lit], budget if left is None else min(budget, left))
-        timed_out = answer == "unknown" and any(w in b.reason for w in ("timeout", "canceled"))
+        timed_out = answer == "unknown" and _timed_out(enc)
         if not timed_out or (left is not None and left <= budget):
             return answer
         seed, budget = seed + 1, budget * 2

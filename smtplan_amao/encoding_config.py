@@ -46,6 +46,8 @@ class EncodingConfig:
     non_polynomial: str = "inactive"  # processes with flows not polynomial: kept off, or "refuse"
     activity_rounds: int = 0  # activities also as the validator's rounds from exact truth
     rounds_on_rejection: int = 2  # ... switched on in place once the validator rejects a model
+    lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
+    lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
 
@@ -59,6 +61,8 @@ class EncodingConfig:
             raise InputError("actions_per_happening must be at least 1")
         if self.cascade_depth < 1:
             raise InputError("cascade_depth must be at least 1")
+        if self.lookahead < 0 or self.lookahead_base_s <= 0:
+            raise InputError("lookahead must not be negative and lookahead_base_s positive")
         if self.restart_scale < 0:
             raise InputError("restart_scale must not be negative")
         if not 0 <= self.bound_offset < self.bound_stride:

@@ -148,7 +148,7 @@ def _plan_task(
         decoded = _decode_some_model(task, enc, n, deadline, out.rejected)
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
-        todo = range(n + todo.step, todo.stop, todo.step)
+        todo = [*result.open_below, *(m for m in todo if m > n)]
         if decoded is None and len(out.rejected) > seen and _settles_lazily(enc):
             # the validator met what the cheaper formula leaves out: the exact one,
             # from the first bound again (the two formulas differ, not only add)

@@ -183,3 +183,60 @@ def test_restart_budget_grows_with_the_previous_bound(scale, previous, budgets) 
     )
     assert check_with_restarts(enc, None, None, previous) == "sat"
     assert backend.budgets == budgets
+
+
+class _Timed:
+    """A back end whose bound ``n`` answers ``answers[n]`` given at least ``need[n]`` s."""
+
+    def __init__(self, need: dict[int, float], answers: dict[int, str]) -> None:
+        self.need, self.answers, self.reason = need, answers, ""
+        self.calls: list[tuple[int, float | None]] = []
+
+    def check(self, lits: list[int], timeout_s: float | None) -> str:
+        (n,) = lits
+        self.calls.append((n, timeout_s))
+        if timeout_s is not None and timeout_s < self.need[n]:
+            self.reason = "timeout"
+            return "unknown"
+        self.reason = ""
+        return self.answers[n]
+
+
+class _Layers:
+    """Just the layers and goal literals of an encoder (the literal is the bound)."""
+
+    def __init__(self, b: _Timed, config: EncodingConfig) -> None:
+        self.b, self.config, self.happenings = b, config, []
+
+    def extend(self) -> None:
+        self.happenings.append(None)
+
+    def end_literal(self, n: int) -> int:
+        return n
+
+
+HARD_REFUTATION = ({0: 0, 1: 0, 2: 100, 3: 3}, {0: "unsat", 1: "unsat", 2: "unsat", 3: "sat"})
+
+
+def test_lookahead_finds_the_next_bound_while_the_lower_one_is_still_open() -> None:
+    config = EncodingConfig(lookahead=1, lookahead_base_s=1, restarts="off")
+    b = _Timed(*HARD_REFUTATION)
+    result = deepen(_Layers(b, config), range(0, 6), None)
+    assert (result.status, result.bound, result.open_below) == ("sat", 3, [2])
+    # slices of 1, 2, 4 s per bound, taking turns; bound 3 answers in its 4 s slice
+    assert b.calls == [(0, 1), (1, 1), (2, 1), (3, 1), (2, 2), (3, 2), (2, 4), (3, 4)]
+    assert [(r.bound, r.result) for r in result.records] == [(0, "unsat"), (1, "unsat"), (3, "sat")]
+
+
+def test_without_lookahead_every_bound_is_refuted_in_order() -> None:
+    b = _Timed(*HARD_REFUTATION)
+    result = deepen(_Layers(b, EncodingConfig(restarts="off")), range(0, 6), None)
+    assert (result.status, result.bound, result.open_below) == ("sat", 3, [])
+    assert [n for n, _ in b.calls] == [0, 1, 2, 3]
+
+
+def test_lookahead_refutes_every_bound_when_there_is_no_plan() -> None:
+    config = EncodingConfig(lookahead=2, lookahead_base_s=1, restarts="off")
+    b = _Timed({n: 2.5 for n in range(5)}, {n: "unsat" for n in range(5)})
+    result = deepen(_Layers(b, config), range(0, 5), None)
+    assert result.status == "unsat" and sorted(r.bound for r in result.records) == list(range(5))
