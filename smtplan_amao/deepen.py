@@ -3,7 +3,7 @@
 One encoder grows layer by layer; at bound ``n`` the solver is asked for the goal under
 the assumption ``end_n``. With ``incremental`` the same solver keeps every layer;
 otherwise a fresh solver receives the whole formula at each bound. With ``lookahead``
-the bounds are checked in time slices (:func:`leapfrog`).
+the bounds are checked in time slices (:func:`deepen`).
 """
 
 from __future__ import annotations
@@ -44,43 +44,15 @@ def deepen(
     on_bound: Callable[[BoundRecord], None] | None = None,
     measure: bool = False,
 ) -> SearchResult:
-    """Check bounds in order; the first satisfiable one wins (its model stays loaded)."""
-    if enc.config.lookahead:
-        return leapfrog(enc, bounds, deadline, emit_dir, on_bound, measure)
-    result = SearchResult("unsat", None)
-    for n in bounds:
-        start = time.perf_counter()
-        lit = _prepare(enc, n, emit_dir)
-        encoded = time.perf_counter()
-        if _out_of_time(enc, deadline):
-            result.status = "unknown"
-            return result
-        previous = result.records[-1].solve_s if result.records else None
-        answer = check_with_restarts(enc, lit, deadline, previous)
-        record = BoundRecord(n, answer, encoded - start, time.perf_counter() - encoded)
-        _finish(enc, record, result, on_bound, measure)
-        if answer != "unsat":
-            result.status, result.bound = answer, n
-            return result
-    return result
+    """Check bounds in order; the first satisfiable one wins (its model stays loaded).
 
-
-def leapfrog(
-    enc: HappeningEncoder,
-    bounds: Sequence[int],
-    deadline: float | None,
-    emit_dir: Path | None = None,
-    on_bound: Callable[[BoundRecord], None] | None = None,
-    measure: bool = False,
-) -> SearchResult:
-    """Satisficing deepening in time slices: the lowest open bound and the ``lookahead``
-    bounds above it take turns, lowest first, each check limited to that bound's slice
-    (``lookahead_base_s``, doubled after each of its time-outs), until one is
-    satisfiable. A refuted bound leaves the window; an open one keeps its place, its
-    next check starts afresh (the solver keeps what it learnt). Refuting a bound often
-    costs far more than satisfying the next (the reason for Rintanen's schedules), but
-    the reported bound need not be the least: the bounds below it that no check refuted
-    are ``open_below``."""
+    With ``lookahead`` (satisficing), the lowest open bound and the ``lookahead`` bounds
+    above it take turns, lowest first, each check limited to that bound's time slice
+    (``lookahead_base_s``, doubled after each of its time-outs); a refuted bound leaves
+    the window, an open one keeps its place and its next check starts afresh (the solver
+    keeps what it learnt). Refuting a bound often costs far more than satisfying the
+    next (the reason for Rintanen's schedules), but the reported bound need not be the
+    least: the bounds below it that no check refuted are ``open_below``."""
     result = SearchResult("unsat", None)
     todo, records, slices = list(bounds), {}, {}
     while todo:
@@ -92,16 +64,15 @@ def leapfrog(
                 result.status = "unknown"
                 result.records += [r for m, r in records.items() if m in todo and m != n]
                 return result
-            budget = slices.setdefault(n, enc.config.lookahead_base_s)
-            left = remaining(deadline)
-            answer = enc.b.check([lit], budget if left is None else min(budget, left))
+            answer = _check(enc, n, lit, deadline, slices, result)
             record = records.setdefault(n, BoundRecord(n, answer, 0.0, 0.0))
             record.result = answer
             record.encode_s += encoded - start
             record.solve_s += time.perf_counter() - encoded
-            if answer == "unknown" and _timed_out(enc) and not _out_of_time(enc, deadline):
-                slices[n] = 2 * budget  # its turn again after the others'
-                continue
+            if n in slices and answer == "unknown" and _timed_out(enc):
+                if not _out_of_time(enc, deadline):
+                    slices[n] *= 2  # its turn again after the others'
+                    continue
             _finish(enc, record, result, on_bound, measure)
             if answer == "unsat":
                 todo.remove(n)
@@ -110,6 +81,24 @@ def leapfrog(
             result.open_below = [m for m in todo if m < n]
             return result
     return result
+
+
+def _check(
+    enc: HappeningEncoder,
+    n: int,
+    lit: object,
+    deadline: float | None,
+    slices: dict[int, float],
+    result: SearchResult,
+) -> str:
+    """One check of bound ``n``: within its time slice with ``lookahead``, else until an
+    answer or the deadline (with restarts)."""
+    if not enc.config.lookahead:
+        previous = result.records[-1].solve_s if result.records else None
+        return check_with_restarts(enc, lit, deadline, previous)
+    budget = slices.setdefault(n, enc.config.lookahead_base_s)
+    left = remaining(deadline)
+    return enc.b.check([lit], budget if left is None else min(budget, left))
 
 
 def _prepare(enc: HappeningEncoder, n: int, emit_dir: Path | None) -> object:
