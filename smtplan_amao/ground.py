@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from fractions import Fraction
 from itertools import product
+from math import isqrt
 
 from . import ir
 from . import syntax as S
@@ -21,6 +22,22 @@ Binding = dict[str, str]
 def bound_name(ref: S.PredRef | S.FluentRef, binding: Binding) -> str:
     """The ground name of an atom or fluent term under a binding of its variables."""
     return ground_name(ref.name, tuple(binding.get(a, a) for a in ref.args))
+
+
+def fold_math(name: str, args: list[Fraction]) -> Fraction | None:
+    """The exact value of a dialect function at rational arguments (None if irrational)."""
+    if name == "abs":
+        return abs(args[0])
+    if name in ("min", "max"):
+        return min(args) if name == "min" else max(args)
+    if name == "sqrt" and args[0] >= 0:
+        num, den = isqrt(args[0].numerator), isqrt(args[0].denominator)
+        root = Fraction(num, den)
+        return root if root * root == args[0] else None
+    exact_at_zero = {"sin": 0, "tan": 0, "exp": 1, "cos": 1}
+    if name in exact_at_zero and args[0] == 0:
+        return Fraction(exact_at_zero[name])
+    return Fraction(0) if name == "log" and args[0] == 1 else None
 
 
 class _Undefined(Exception):
@@ -153,7 +170,30 @@ class Grounder:
             return -self.num(e.arg, b)
         if isinstance(e, S.BinOp):
             return self._binop(e, b)
+        if isinstance(e, S.MathCall):
+            return self._math(e, b)
         raise InputError("'#t' outside a continuous effect")
+
+    def _math(self, e: S.MathCall, b: Binding) -> Poly:
+        """``abs``, ``min``, ``max`` and an exact ``sqrt`` of constant arguments."""
+        args = [self.num(a, b) for a in e.args]
+        moving = next((str(a) for a in args if not a.is_constant()), None)
+        if moving is not None:
+            raise UnsupportedFeature(
+                f"unsupported PDDL+ feature: the function '{e.name}' of a value that can"
+                " change (no polynomial form)",
+                e.pos,
+                found=f"({e.name} ... {moving} ...)",
+            )
+        value = fold_math(e.name, [a.constant_value() for a in args])
+        if value is None:
+            raise UnsupportedFeature(
+                f"unsupported PDDL+ feature: the function '{e.name}' with an irrational or"
+                " undefined value",
+                e.pos,
+                found=f"({e.name} {' '.join(str(a) for a in args)})",
+            )
+        return Poly.const(value)
 
     def _binop(self, e: S.BinOp, b: Binding) -> Poly:
         args = [self.num(a, b) for a in e.args]

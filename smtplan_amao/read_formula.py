@@ -170,11 +170,26 @@ def read_num(node: SExpr, ctx: Context, scope: Scope, allow_time: bool = False) 
     if head == "^":
         return _read_power(node, ctx, scope, allow_time)
     if head in MATH_FUNCTIONS:
-        raise ctx.unsupported(f"the function '{head}' (no polynomial form)", node)
+        return _read_math(node, ctx, scope, allow_time)
     found = node.items[0] if node.items else node
     raise ctx.error(
         "expected a numeric expression", found, expected="a number, a function term or (+ - * /)"
     )
+
+
+def _read_math(node: SList, ctx: Context, scope: Scope, allow_time: bool) -> S.NumExpr:
+    """A function of another dialect: kept for the grounder, which folds it when its
+    arguments are constant (static functions, numbers) and refuses it otherwise."""
+    head = head_of(node)
+    args = tuple(read_num(a, ctx, scope, allow_time) for a in node.items[1:])
+    wanted = "2 or more" if head in ("min", "max") else "1"
+    if (len(args) < 2) if head in ("min", "max") else (len(args) != 1):
+        raise ctx.error(
+            f"wrong number of operands for '{head}'", node, expected=wanted, found=str(len(args))
+        )
+    if any(_mentions_time(a) for a in args):
+        raise ctx.unsupported(f"'#t' inside the function '{head}' (no polynomial form)", node)
+    return S.MathCall(head, args, node.pos)
 
 
 def _read_power(node: SList, ctx: Context, scope: Scope, allow_time: bool) -> S.NumExpr:

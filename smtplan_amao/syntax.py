@@ -54,7 +54,17 @@ class Neg:
     arg: NumExpr
 
 
-NumExpr = Num | FluentRef | TimeRef | BinOp | Neg
+@dataclass(frozen=True)
+class MathCall:
+    """``(abs e)``, ``(min a b ...)``, ``(sqrt e)``, ...: other dialects' functions; the
+    grounder folds them when their arguments are constant, and refuses them otherwise."""
+
+    name: str
+    args: tuple[NumExpr, ...]
+    pos: Position
+
+
+NumExpr = Num | FluentRef | TimeRef | BinOp | Neg | MathCall
 
 
 # -- conditions ---------------------------------------------------------------

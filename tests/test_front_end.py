@@ -280,3 +280,42 @@ def test_a_wider_argument_type_that_overlaps_is_a_warning(write):
     task = load_task(write("d.pddl", WIDER), write("p.pddl", WIDER_PROBLEM), warnings)
     assert any("declared box; '?x' has the wider type thing" in w.message for w in warnings)
     assert "(heat b)" in [a.name for a in task.actions]
+
+
+MATH = """(define (domain m) (:requirements :fluents :time)
+  (:predicates (on)) (:functions (x) (cap))
+  (:action go :parameters () :precondition (and (not (on)) (< (x) {bound})) :effect (on))
+  (:process fill :parameters () :precondition (on) :effect (increase (x) (* #t 1))))"""
+MATH_PROBLEM = """(define (problem m1) (:domain m) (:init (= (x) 0) (= (cap) 7))
+  (:goal (>= (x) {goal})))"""
+
+
+@pytest.mark.parametrize(
+    ("goal", "value"),
+    [("(abs (- 3 5))", 2), ("(max (cap) 10 4)", 10), ("(min (cap) 10)", 7), ("(sqrt 2.25)", 1.5)],
+)
+def test_dialect_functions_of_constants_are_folded(write, goal: str, value: float) -> None:
+    domain = write("d.pddl", MATH.format(bound="1"))
+    task = load_task(domain, write("p.pddl", MATH_PROBLEM.format(goal=goal)))
+    assert task.goal == ir.Compare(">=", Poly.var("(x)") - Poly.const(Fraction(value)))
+
+
+@pytest.mark.parametrize(
+    ("bound", "goal", "message"),
+    [
+        ("(abs (x))", "1", "the function 'abs' of a value that can change"),
+        ("1", "(sqrt 2)", "the function 'sqrt' with an irrational or undefined value"),
+    ],
+)
+def test_dialect_functions_of_changing_values_are_unsupported(write, bound, goal, message):
+    domain = write("d.pddl", MATH.format(bound=bound))
+    problem = write("p.pddl", MATH_PROBLEM.format(goal=goal))
+    with pytest.raises(UnsupportedFeature, match=message) as info:
+        load_task(domain, problem)
+    assert info.value.position is not None
+
+
+def test_a_dialect_function_with_the_wrong_arity_is_an_input_error(write):
+    domain = write("d.pddl", MATH.format(bound="(min (cap))"))
+    with pytest.raises(InputError, match="wrong number of operands for 'min'"):
+        load_task(domain, write("p.pddl", MATH_PROBLEM.format(goal="1")))
