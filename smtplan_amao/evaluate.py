@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
+from math import isqrt
 from typing import Any
 
 from . import ir
@@ -199,3 +200,19 @@ def failing_part(cond: ir.Condition, state: State) -> ir.Condition:
             if not holds(item, state):
                 return failing_part(item, state)
     return cond
+
+
+def fold_math(name: str, args: list[Fraction]) -> Fraction | None:
+    """The exact value of a dialect function at rational arguments (None if irrational)."""
+    if name == "abs":
+        return abs(args[0])
+    if name in ("min", "max"):
+        return min(args) if name == "min" else max(args)
+    if name == "sqrt" and args[0] >= 0:
+        num, den = isqrt(args[0].numerator), isqrt(args[0].denominator)
+        root = Fraction(num, den)
+        return root if root * root == args[0] else None
+    exact_at_zero = {"sin": 0, "tan": 0, "exp": 1, "cos": 1}
+    if name in exact_at_zero and args[0] == 0:
+        return Fraction(exact_at_zero[name])
+    return Fraction(0) if name == "log" and args[0] == 1 else None

@@ -5,16 +5,16 @@ from __future__ import annotations
 from collections.abc import Iterator
 from fractions import Fraction
 from itertools import product
-from math import isqrt
 
 from . import ir
 from . import syntax as S
 from .errors import InputError, UnsupportedFeature
-from .evaluate import compare_holds
+from .evaluate import compare_holds, fold_math
 from .poly import Poly
 from .read_common import supertypes
 from .read_derived import refuse_derived_facts
 from .simplify import conj, disj, divisors_defined, negate
+from .split_rates import flatten
 
 Binding = dict[str, str]
 
@@ -22,22 +22,6 @@ Binding = dict[str, str]
 def bound_name(ref: S.PredRef | S.FluentRef, binding: Binding) -> str:
     """The ground name of an atom or fluent term under a binding of its variables."""
     return ground_name(ref.name, tuple(binding.get(a, a) for a in ref.args))
-
-
-def fold_math(name: str, args: list[Fraction]) -> Fraction | None:
-    """The exact value of a dialect function at rational arguments (None if irrational)."""
-    if name == "abs":
-        return abs(args[0])
-    if name in ("min", "max"):
-        return min(args) if name == "min" else max(args)
-    if name == "sqrt" and args[0] >= 0:
-        num, den = isqrt(args[0].numerator), isqrt(args[0].denominator)
-        root = Fraction(num, den)
-        return root if root * root == args[0] else None
-    exact_at_zero = {"sin": 0, "tan": 0, "exp": 1, "cos": 1}
-    if name in exact_at_zero and args[0] == 0:
-        return Fraction(exact_at_zero[name])
-    return Fraction(0) if name == "log" and args[0] == 1 else None
 
 
 class _Undefined(Exception):
@@ -255,11 +239,9 @@ class Grounder:
             return []
         inner_rates: list = []
         effects = self.effects(item.effects, b, inner_rates)
-        if inner_rates:
-            pos = next((e.pos for e in item.effects if isinstance(e, S.ContinuousEffect)), None)
-            raise UnsupportedFeature(
-                "unsupported PDDL+ feature: continuous effect inside 'when'", pos
-            )
+        rates.extend(flatten(cond, inner_rates))  # a process splits on ``cond`` (split_rates)
+        if not effects:
+            return []
         cond = conj([cond, *divisors_defined(written_exprs(effects, []))])
         return effects if cond == ir.TRUE else [ir.ConditionalEffect(cond, tuple(effects))]
 

@@ -8,6 +8,7 @@ from .ground import Grounder, UndefinedValue, fluent_head, ground_name, written_
 from .prune import prune
 from .read_common import Context
 from .simplify import conj, divisors_defined
+from .split_rates import split_process
 from .timed_literals import compile_timed_facts
 
 
@@ -31,9 +32,10 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
                     op.pos,
                 )
                 continue
-            pre = conj([*divisors_defined(written_exprs(list(effects), rates)), pre])
+            plain = [r for r in rates if isinstance(r, ir.RateTerm)]
+            pre = conj([*divisors_defined(written_exprs(list(effects), plain)), pre])
             if op.kind == "process":
-                processes.append(ir.GroundProcess(name, pre, tuple(rates), effects))
+                processes += split_process(name, pre, rates, effects)
             elif op.kind == "event":
                 events.append(ir.GroundEvent(name, pre, effects))
             else:

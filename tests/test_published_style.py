@@ -102,16 +102,16 @@ def test_problem_without_domain_reference_names_a_position(write):
     assert str(info.value).startswith(f"{problem}:1:1: error: missing (:domain NAME)")
 
 
-def test_continuous_effect_inside_when_names_a_position(write):
+def test_continuous_effect_inside_when_splits_the_process(write):
+    """It used to be refused (with its place); now the process runs one variant per
+    truth of the condition (``split_rates``)."""
     text = (STYLE / "fence-domain.pddl").read_text()
     text = text.replace(
         ":effect (increase (x) (* #t 1)))", ":effect (when (ahead) (increase (x) (* #t 1))))"
     )
-    with pytest.raises(InputError) as info:
-        load_task(write("d.pddl", text), STYLE / "fence-problem.pddl")
-    assert info.value.exit_code == ExitCode.UNSUPPORTED
-    assert str(info.value).startswith(f"{info.value.position}: error: unsupported PDDL+ feature")
-    assert info.value.position is not None and info.value.position.line == 9
+    task = load_task(write("d.pddl", text), STYLE / "fence-problem.pddl")
+    split = [p for p in task.processes if "[when" in p.name]
+    assert [len(p.rates) for p in split] == [1]  # the variant without flow does nothing
 
 
 def test_timed_initial_literals_happen_at_their_time():
