@@ -8,6 +8,7 @@ solver that checks under assumptions and reads exact model values.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -25,6 +26,22 @@ _COMPARE = {
 }
 
 
+_HELD: list[z3.Context] = []  # every context this process made that may still be used
+
+
+def new_context() -> z3.Context:
+    """A fresh z3 context. The cycle collector finalises the objects of one garbage
+    cycle in any order, and z3 aborts the process when a context is deleted before
+    objects of it (seen once in the test suite: ``Z3_del_context`` from a collection).
+    So each context is held here and released only when nothing else refers to it:
+    every term and solver holds its context, so none of them is left by then."""
+    # references to a context held only here: the list, the loop name, getrefcount's own
+    _HELD[:] = [c for c in _HELD if sys.getrefcount(c) > 3]
+    ctx = z3.Context()
+    _HELD.append(ctx)
+    return ctx
+
+
 class Z3Backend:
     name = "z3"
 
@@ -33,7 +50,7 @@ class Z3Backend:
     def __init__(self, preprocess: bool = False) -> None:
         self.preprocess = preprocess
         self.seed = 0
-        self.ctx = z3.Context()
+        self.ctx = new_context()
         self.solver = self._new_solver()
         self.assertions: list[Term] = []
         self.names: set[str] = set()  # every variable made: the formula's (size())
