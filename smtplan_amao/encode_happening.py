@@ -13,11 +13,11 @@ assumption literal ``end_n``. See ``encodings/README.md`` for the switches.
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Any
 
 from . import ir
 from .backend_registry import Backend
+from .encode_activity import from_exact
 from .encode_cascade import cascade, unique
 from .encode_cone import cond_vars, cone_of_influence, effect_writes, reads
 from .encode_effects import apply_guarded
@@ -72,7 +72,7 @@ class HappeningEncoder:
         self.feedback = config.settle_rounds > 0 and self.steering
         # after an action: readers of what actions write, and every event whose right
         # limit depends on the motion (an action may start or stop processes)
-        self.moved = [e for e in self.task.events if self._motion_dependent(e.precondition)]
+        self.moved = [e for e in self.task.events if self.motion_dependent(e.precondition)]
         self.after_action = unique(
             [e for v in sorted(writes) for e in self.readers.get(v, [])] + self.moved
         )
@@ -101,7 +101,7 @@ class HappeningEncoder:
                 out.setdefault(var, []).append(ev)
         return out
 
-    def _motion_dependent(self, cond: ir.Condition) -> bool:
+    def motion_dependent(self, cond: ir.Condition) -> bool:
         return any(c.expr.variables() & set(self.field) for c in compares_in(cond))
 
     def _motion_reads(self, cond: ir.Condition) -> set[str]:
@@ -223,7 +223,7 @@ class HappeningEncoder:
         """``act_p`` iff the precondition of ``p`` holds just after now, under ``motion``.
 
         The validator settles activities from the exact truth: with ``activity_rounds``
-        the activities are also those its rounds reach from there (:meth:`from_exact`).
+        the activities are also those its rounds reach from there (``encode_activity``).
         Without: no self-support, a comparison of the precondition's top-level
         conjunction that is false now must become true under the motion of the *other*
         processes (gravity at exactly its strict threshold 180 stays off unless something
@@ -231,7 +231,7 @@ class HappeningEncoder:
         procs = list(self.task.processes) if procs is None else procs
         for sym in sorted(self.frozen & set(acts)):
             self.require(self.b.not_(acts[sym]))
-        reached = self.from_exact(acts, state, procs)
+        reached = from_exact(self, acts, state, procs)
         if reached is None:
             self.settlings.append((acts, state, procs))
         for proc in procs:
@@ -249,43 +249,6 @@ class HappeningEncoder:
                         [self.conds.holds(cmp, state), self.conds.holds(cmp, state, others)]
                     )
                     self.require(self.b.implies(acts[sym], support))
-
-    def settle_from_exact(self, rounds: int) -> bool:
-        """Switch ``activity_rounds`` on now: for every settling encoded so far (an
-        incremental solver only gains constraints) and every one to come. False when it
-        is on already or ``rounds`` is 0."""
-        if self.config.activity_rounds or not rounds:
-            return False
-        self.config = replace(self.config, activity_rounds=rounds)
-        for acts, state, procs in self.settlings:
-            reached = self.from_exact(acts, state, procs)
-            for proc in procs if reached is not None else []:
-                sym = act_symbol(proc)
-                self.require(self.b.iff(acts[sym], reached[sym]))
-        self.settlings.clear()
-        return True
-
-    def from_exact(
-        self, acts: dict[str, Term], state: SymState, procs: list[ir.GroundProcess]
-    ) -> dict[str, Term] | None:
-        """The activities of ``procs`` after ``activity_rounds`` of the validator's
-        settling (``simstep.settle``): first the preconditions' exact truth, then each
-        round their right limits under the motion of the round before. Equating them
-        with the fixpoint (``define_acts``) means the validator's rounds reach it within
-        that many steps: a self-sustaining activation is excluded. None when the switch
-        is off or no precondition of ``procs`` can depend on the motion."""
-        rounds = self.config.activity_rounds
-        moving = [p for p in procs if self._motion_dependent(p.precondition)]
-        if rounds == 0 or not moving:
-            return None
-        reached = dict(acts)
-        for proc in procs:
-            reached[act_symbol(proc)] = self.conds.holds(proc.precondition, state)
-        for _ in range(rounds):
-            motion = Motion(self.field, reached, self.derivs, self.config.max_taylor_degree)
-            step = {act_symbol(p): self.conds.holds(p.precondition, state, motion) for p in procs}
-            reached = {**reached, **step}
-        return reached
 
     def _own_comparisons(self, proc: ir.GroundProcess) -> list[ir.Compare]:
         """Top-level comparisons of the precondition over fluents the process itself moves."""

@@ -15,6 +15,7 @@ from . import ir
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode
 from .deepen import BoundRecord, deepen, remaining
+from .encode_activity import settle_from_exact
 from .encode_flows import ACT
 from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
@@ -208,8 +209,8 @@ def _decode_some_model(
                 rejected.append(str(exc))
             # the first rejection: activities settled as the validator does, from the
             # exact truth, may keep these actions with other times; else exclude them
-            strengthened = isinstance(exc, RejectedModel) and enc.settle_from_exact(
-                enc.config.rounds_on_rejection
+            strengthened = isinstance(exc, RejectedModel) and settle_from_exact(
+                enc, enc.config.rounds_on_rejection
             )
             if not strengthened:
                 block_pattern(enc, n)

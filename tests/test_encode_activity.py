@@ -59,13 +59,14 @@ def test_the_rounds_can_be_added_in_place_to_an_incremental_solver() -> None:
     """What the planner does after the first rejected model: the formula of the bounds
     already built gains the rounds, and the self-sustaining model is gone."""
     from smtplan_amao.backend_registry import make_backend
+    from smtplan_amao.encode_activity import settle_from_exact
     from smtplan_amao.encode_happening import HappeningEncoder
 
     enc = HappeningEncoder(task_of("idle"), EncodingConfig(), make_backend("z3"))
     for _ in range(3):
         enc.extend()
     assert enc.b.check([enc.end_literal(2)], None) == "sat"  # x rises by itself
-    assert enc.settle_from_exact(2) and not enc.settle_from_exact(2)
+    assert settle_from_exact(enc, 2) and not settle_from_exact(enc, 2)
     assert enc.b.check([enc.end_literal(2)], None) == "unsat"
     enc.extend()  # later layers have the rounds from the start
     assert enc.b.check([enc.end_literal(3)], None) == "unsat"
