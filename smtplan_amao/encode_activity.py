@@ -52,7 +52,9 @@ def settle_from_exact(enc: HappeningEncoder, rounds: int) -> bool:
     enc.config = replace(enc.config, activity_rounds=rounds)
     for acts, state, procs in enc.settlings:
         reached = from_exact(enc, acts, state, procs)
-        for proc in procs if reached is not None else []:
+        if reached is None:  # no precondition there depends on the motion
+            continue
+        for proc in procs:
             sym = act_symbol(proc)
             enc.require(enc.b.iff(acts[sym], reached[sym]))
     enc.settlings.clear()

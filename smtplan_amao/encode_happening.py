@@ -229,10 +229,11 @@ class HappeningEncoder:
         processes (gravity at exactly its strict threshold 180 stays off unless something
         else moves)."""
         procs = list(self.task.processes) if procs is None else procs
-        for sym in sorted(self.frozen & set(acts)):
-            self.require(self.b.not_(acts[sym]))
+        if self.frozen:
+            for sym in sorted(self.frozen & set(acts)):
+                self.require(self.b.not_(acts[sym]))
         reached = from_exact(self, acts, state, procs)
-        if reached is None:
+        if reached is None and self.config.rounds_on_rejection:  # kept to add them later
             self.settlings.append((acts, state, procs))
         for proc in procs:
             sym = act_symbol(proc)

@@ -152,10 +152,8 @@ def types_compatible(domain: Domain, actual: tuple[str, ...], wanted: tuple[str,
 def types_overlap(domain: Domain, actual: tuple[str, ...], wanted: tuple[str, ...]) -> bool:
     """Whether some type is below both an actual and a wanted type: objects of it fit."""
     candidates = set(domain.types) | set(actual) | set(wanted)
-    return any(
-        supertypes(domain, t) & set(actual) and supertypes(domain, t) & set(wanted)
-        for t in candidates
-    )
+    above = (supertypes(domain, t) for t in candidates)
+    return any(ups & set(actual) and ups & set(wanted) for ups in above)
 
 
 def check_declared_types(domain: Domain, params: list[Param], ctx: Context) -> None:

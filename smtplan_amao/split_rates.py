@@ -54,10 +54,9 @@ def split_process(
         )
     variants = []
     for choice in product((True, False), repeat=len(whens)):
-        chosen = [w for w, on in zip(whens, choice, strict=True) if on]
-        literals = [
-            w.condition if on else negate(w.condition) for w, on in zip(whens, choice, strict=True)
-        ]
+        pairs = list(zip(whens, choice, strict=True))
+        chosen = [w for w, on in pairs if on]
+        literals = [w.condition if on else negate(w.condition) for w, on in pairs]
         flows = plain + tuple(r for w in chosen for r in w.rates)
         guard = conj([*divisors_defined([r.rate for r in flows]), pre, *literals])
         if guard == ir.FALSE or not (flows or effects):
