@@ -21,7 +21,7 @@ from .read_derived import check_derived, read_derived
 from .read_durative import changing_functions, compile_durative
 from .read_effect import read_effects
 from .read_formula import Scope, read_condition
-from .sexp import SList, read_single
+from .sexp import SAtom, SList, read_single
 
 SECTIONS = (
     ":requirements",
@@ -75,12 +75,29 @@ def _compile_durative(domain: S.Domain, timed: list[SList], ctx: Context) -> lis
     """Durative actions as start action, process and end action (read_durative)."""
     changing = changing_functions(domain, timed)
     invariants = []
+    seen = [(o.kind, o.name, o.pos) for o in domain.operators]
     for lst in timed:
+        if len(lst.items) > 1 and isinstance(lst.items[1], SAtom):
+            _check_once("durative action", lst.items[1].text, lst, seen, ctx)
+            seen.append(("durative action", lst.items[1].text, lst.pos))
         operators, more = compile_durative(domain, lst, ctx, changing)
         for op in operators:
             domain.operators.append(_read_operator(domain, op.items[0].text[1:], op, ctx))
         invariants += more
     return invariants
+
+
+def _check_once(kind: str, name: str, lst: SList, seen: list[tuple], ctx: Context) -> None:
+    """An operator name already taken by one of ``seen`` (kind, name, pos) is an error:
+    a plan's step could not say which one it means."""
+    first = next((s for s in seen if s[1] == name), None)
+    if first is not None:
+        raise ctx.error(
+            f"{kind} '{name}' is defined twice (first as {first[0]} at "
+            f"{first[2].line}:{first[2].col})",
+            lst.items[1],
+            expected="one definition per operator name",
+        )
 
 
 def read_root(text: str, filename: str, what: str, ctx: Context, fold_case: bool = True) -> SList:
@@ -127,14 +144,7 @@ def _read_section(domain: S.Domain, key: str, lst: SList, ctx: Context) -> None:
         _read_signatures(domain, key, lst, ctx.enter(key[1:]))
     elif key in (":action", ":process", ":event"):
         op = _read_operator(domain, key[1:], lst, ctx)
-        first = next((o for o in domain.operators if o.name == op.name), None)
-        if first is not None:  # a plan's step could not say which one it means
-            raise ctx.error(
-                f"{op.kind} '{op.name}' is defined twice (first as {first.kind} at "
-                f"{first.pos.line}:{first.pos.col})",
-                lst.items[1],
-                expected="one definition per operator name",
-            )
+        _check_once(op.kind, op.name, lst, [(o.kind, o.name, o.pos) for o in domain.operators], ctx)
         domain.operators.append(op)
     elif key == ":derived":
         read_derived(domain, lst, ctx)

@@ -132,6 +132,23 @@ BAD_DOMAINS = [
         "expected one definition per operator name, found 'a'",
     ),
     (
+        "(:action a :parameters (?l - link) :effect (p ?l))\n"
+        "  (:durative-action a :parameters (?l - link) :duration (= ?duration 1)\n"
+        "   :condition (at start (p ?l)) :effect (at end (not (p ?l))))",
+        "durative action 'a' is defined twice (first as action at 7:3)",
+        "8:21",
+        "expected one definition per operator name, found 'a'",
+    ),
+    (
+        "(:durative-action a :parameters (?l - link) :duration (= ?duration 1)\n"
+        "   :condition (at start (p ?l)) :effect (at end (not (p ?l))))\n"
+        "  (:durative-action a :parameters (?l - link) :duration (= ?duration 2)\n"
+        "   :effect (at end (p ?l)))",
+        "durative action 'a' is defined twice (first as durative action at 7:3)",
+        "9:21",
+        "expected one definition per operator name, found 'a'",
+    ),
+    (
         "(:action a :parameters (?l - link) :effects (p ?l))",
         "unknown keyword",
         "7:38",
