@@ -76,6 +76,10 @@ class HappeningEncoder:
         self.after_action = unique(
             [e for v in sorted(writes) for e in self.readers.get(v, [])] + self.moved
         )
+        # invariants are judged once per happening, after its last slot (the validator:
+        # after the last action of the instant, with the motion that follows it)
+        self.invariants = [e for e in self.task.events if e.invariant]
+        self.after_action = [e for e in self.after_action if not e.invariant]
         self.derivs: dict = {}
         # every settling encoded without the rounds from the exact truth, to add them later
         self.settlings: list[tuple[dict[str, Term], SymState, list[ir.GroundProcess]]] = []
@@ -142,7 +146,8 @@ class HappeningEncoder:
         depth = self.config.max_taylor_degree
         pre = self._acts_before(i, hv)
         before = Motion(self.field, pre, self.derivs, depth)
-        state = cascade(self, i, "c0", hv.state_in, before, list(self.task.events), hv)
+        plain = [e for e in self.task.events if not e.invariant]
+        state = cascade(self, i, "c0", hv.state_in, before, plain, hv)
         signals = [v for _, v in hv.fired]
         if i > 0:
             prev = self.happenings[i - 1].acts
@@ -164,7 +169,8 @@ class HappeningEncoder:
             if self.config.cascade_between_actions or last:
                 outgoing = hv.acts if last else None
                 settled = self.settled_motion(f"set.{i}.{k}", state, outgoing)
-                state = cascade(self, i, f"c{k + 1}", state, settled, self.after_action, hv)
+                events = unique(self.after_action + self.invariants) if last else self.after_action
+                state = cascade(self, i, f"c{k + 1}", state, settled, events, hv)
         hv.state_out = state
         hv.busy = b.or_(signals)
         hv.acting = b.or_(useds)

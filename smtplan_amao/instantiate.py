@@ -44,7 +44,7 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
             if op.kind == "process":
                 processes += split_process(name, pre, rates, effects)
             elif op.kind == "event":
-                events.append(ir.GroundEvent(name, pre, effects))
+                events.append(ir.GroundEvent(name, pre, effects, op.invariant))
             else:
                 actions.append(ir.GroundAction(name, pre, effects))
     ticks, timed_events = compile_timed_facts(g, problem, ctx)

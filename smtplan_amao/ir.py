@@ -117,6 +117,9 @@ class GroundEvent:
     name: str
     precondition: Condition
     effects: tuple[Effect, ...]
+    # compiled from an invariant (over all, :constraint): judged with the motion that
+    # follows the actions of its instant, not before them (validate.py)
+    invariant: bool = False
 
 
 @dataclass(frozen=True)

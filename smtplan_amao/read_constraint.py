@@ -6,16 +6,16 @@ into an event that fires at the first instant at which ``C`` fails (its precondi
 is ``(not C)``, so the validator and the encoder find that instant exactly) and sets a
 fresh atom, and we add the negation of that atom to the goal: a plan that ever breaks
 an invariant cannot reach the goal. This is at least as strict as ENHSP, which checks
-invariants only at its discretisation steps; the one difference is at a boundary that
-a flow touches while it crosses it (``(<= (v) 10)`` with ``v`` reaching 10 and
-rising): the event fires there even when an action at that same instant stops the
-rise, since flow-triggered events come before the actions of their instant.
+invariants only at its discretisation steps. These events (``invariant`` set) are
+judged after the last action of their instant, with the motion that follows it: ``v``
+reaching 10 while rising keeps ``(<= (v) 10)`` when an action at that instant stops the
+rise, and a durative action that ends as its over-all condition would break keeps it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from . import syntax as S
 from .read_common import Context, expect_list, expect_name, keyword_fields
@@ -73,7 +73,8 @@ def compile_invariants(
     domain.predicates[flag] = S.Signature(flag, (), pos)
     for inv in invariants:
         event = _violation_event(domain, inv, flag)
-        domain.operators.append(read_operator(domain, "event", event, ctx))
+        op = read_operator(domain, "event", event, ctx)
+        domain.operators.append(replace(op, invariant=True))
         if not inv.label:  # compiled from plain PDDL (over all): nothing to warn about
             continue
         ctx.warn(

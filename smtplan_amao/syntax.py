@@ -170,6 +170,7 @@ class Operator:
     precondition: Formula
     effects: tuple[EffectItem, ...]
     pos: Position
+    invariant: bool = False  # an event compiled from an over-all condition or :constraint
 
 
 @dataclass(frozen=True)

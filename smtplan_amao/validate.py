@@ -35,7 +35,11 @@ Semantics, case by case:
   the interval at which an event becomes enabled or a process's activity changes:
   the candidates are the exact real roots (:mod:`smtplan_amao.roots`) of every
   comparison along the trajectory, inspected in order. Flow-triggered events at
-  the time of a plan step fire before the step's actions.
+  the time of a plan step fire before the step's actions, except the events compiled
+  from invariants (over-all conditions, ``:constraint``): they are judged once, after
+  the last action of the instant, with the motion that follows it, so an action that
+  stops a flow exactly at an invariant's boundary keeps it (a refuel that starts when
+  the fuel reaches 0; a durative action that ends as its condition would break).
 * **Effects** of one action, or of all events of one cascade level, are applied
   simultaneously (see :mod:`smtplan_amao.evaluate`); conflicting writes are a
   violation (``effect``); reading a fluent without a value is ``undefined``.
@@ -121,8 +125,11 @@ class _Run:
     def close(self, happening: Happening) -> None:
         happening.state, happening.processes = self.state, self.dyn.active
 
-    def cascade(self, happening: Happening) -> None:
+    def cascade(self, happening: Happening, final: bool = True) -> None:
+        """Events to a fixpoint; invariants only in the ``final`` cascade of an instant
+        (after its last action: the motion that follows the instant decides them)."""
         previous: set[str] = set()
+        events = [e for e in self.task.events if final or not e.invariant]
         for _ in range(self.max_cascade):
             self.dyn = settle(self.task, self.state) or self._chatter()
             procs = [p for p in self.task.processes if p.name in self.dyn.active and p.effects]
@@ -130,7 +137,7 @@ class _Run:
             if after != self.state:
                 self.state = after
                 continue
-            fired = enabled_events(self.task.events, self.state, self.dyn)
+            fired = enabled_events(events, self.state, self.dyn)
             if not fired:
                 return
             again = [e.name for e in fired if e.name in previous]
@@ -151,7 +158,7 @@ class _Run:
         except EffectConflict as exc:
             raise self.fail("effect", exc.message) from exc
 
-    def act(self, step: PlanStep, happening: Happening) -> None:
+    def act(self, step: PlanStep, happening: Happening, final: bool = True) -> None:
         action = self.task.action(step.action)
         if action is None:
             raise self.fail(
@@ -167,7 +174,7 @@ class _Run:
         self.state = self._apply(list(action.effects))
         happening.actions.append(step.action)
         happening.order.append(f"action {step.action}")
-        self.cascade(happening)
+        self.cascade(happening, final)
 
     def move_to(self, target: Num) -> None:
         """Let time flow to ``target``, creating happenings at every change."""
@@ -224,17 +231,17 @@ def simulate(
 
 
 def _execute(run: _Run, plan: Plan, end: Num) -> None:
-    happening = run.open_happening()
-    run.cascade(happening)
     groups = [(t, s) for t, s in plan.happenings() if compare(t, end) <= 0]
+    happening = run.open_happening()
+    run.cascade(happening, not groups or compare(groups[0][0], 0) > 0)
     for time, steps in groups:
         if compare(time, run.time) > 0:
             run.close(happening)
             run.move_to(time)
             happening = run.open_happening()
-            run.cascade(happening)
-        for step in steps:
-            run.act(step, happening)
+            run.cascade(happening, final=False)
+        for k, step in enumerate(steps):
+            run.act(step, happening, final=k == len(steps) - 1)
     run.close(happening)
     if compare(end, run.time) > 0:
         run.move_to(end)

@@ -46,6 +46,13 @@ def test_compiled_operators_and_goal() -> None:
         ("tap", "tap", "tap-long", "precondition"),  # longer than the reserve at the start
         ("tap", "tap-drain", "tap-drain-valid", None),  # level 0 exactly at the end: fine
         ("tap", "tap-drain", "tap-drain-late", "goal"),  # level 0 inside the drain
+        # a variable duration that ends as the level reaches 0: held on the open interval
+        ("tap", "tap-empty", "tap-empty-valid", None),
+        # the refill starts as the level touches 0, so it never goes below (the invariant
+        # is judged with the motion after the start, as VAL does)
+        ("fuel", "fuel", "fuel-touch-valid", None),
+        ("fuel", "fuel", "fuel-late", "goal"),  # the level below 0 on (10, 10.5)
+        ("fuel", "fuel", "fuel-early", "goal"),  # the refill reaches the rim at 19 < 19.5
     ],
 )
 def test_known_plans(domain: str, problem: str, plan: str, kind: str | None) -> None:
@@ -76,7 +83,8 @@ def test_a_durative_step_needs_its_duration() -> None:
 
 
 @pytest.mark.parametrize(
-    ("domain", "problem"), [("powerplant", "powerplant"), ("tap", "tap-drain")]
+    ("domain", "problem"),
+    [("powerplant", "powerplant"), ("tap", "tap-drain"), ("tap", "tap-empty"), ("fuel", "fuel")],
 )
 def test_planner_plans_validate_in_pddl21_form(domain: str, problem: str) -> None:
     task = _task(domain, problem)
@@ -107,10 +115,14 @@ def test_cli_prints_durations(tmp_path: Path, capsys: pytest.CaptureFixture[str]
         ("tap", "tap-long"),
         ("tap-drain", "tap-drain-valid"),
         ("tap-drain", "tap-drain-late"),
+        ("tap-empty", "tap-empty-valid"),
+        ("fuel", "fuel-touch-valid"),
+        ("fuel", "fuel-late"),
+        ("fuel", "fuel-early"),
     ],
 )
 def test_val_agrees_on_the_known_plans(problem: str, plan: str) -> None:
-    domain = "powerplant" if problem == "powerplant" else "tap"
+    domain = problem if problem in ("powerplant", "fuel") else "tap"
     paths = (DUR / f"{domain}-domain.pddl", DUR / f"{problem}-problem.pddl")
     assert_val_agrees(*paths, DUR / f"{plan}.plan")
 
