@@ -104,12 +104,16 @@ def read_root(text: str, filename: str, what: str, ctx: Context, fold_case: bool
     """The file's one top-level list; a trailing ')' too many is only a warning."""
     stray: list = []
     joined: list = []
-    root = read_single(text, filename, what, stray, joined, fold_case)
+    split: list = []
+    root = read_single(text, filename, what, stray, joined, fold_case, split)
     for pos in stray:
         ctx.warn(f"')' too many after the end of the {what} ignored", pos)
     if joined:
         places = f" ({len(joined)} places, the first here)" if len(joined) > 1 else ""
         ctx.warn(f"'? name' read as the variable '?name', as VAL reads it{places}", joined[0])
+    if split:
+        places = f" ({len(split)} places, the first here)" if len(split) > 1 else ""
+        ctx.warn(f"'word?name' read as 'word ?name', as VAL reads it{places}", split[0])
     return root
 
 

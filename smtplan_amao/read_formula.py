@@ -142,6 +142,8 @@ def _read_comparison(lst: SList, ctx: Context, scope: Scope) -> S.Formula:
     left, right = lst.items[1], lst.items[2]
     if head_of(lst) == "=" and _is_term(left, scope) and _is_term(right, scope):
         return S.Equality(read_term(left, ctx, scope)[0], read_term(right, ctx, scope)[0])
+    if head_of(lst) == "=":
+        _check_object_names(left, right, ctx, scope)
     return S.Comparison(
         head_of(lst), read_num(left, ctx, scope), read_num(right, ctx, scope), lst.pos
     )
@@ -149,6 +151,19 @@ def _read_comparison(lst: SList, ctx: Context, scope: Scope) -> S.Formula:
 
 def _is_term(node: SExpr, scope: Scope) -> bool:
     return isinstance(node, SAtom) and node.text in scope.terms
+
+
+def _check_object_names(left: SExpr, right: SExpr, ctx: Context, scope: Scope) -> None:
+    """``(= ?x name)`` compares objects: a ``name`` that is not a term is undeclared."""
+    for term, other in ((left, right), (right, left)):
+        if not _is_term(term, scope) or not isinstance(other, SAtom):
+            continue
+        if parse_number(other.text) is None and other.text not in scope.domain.functions:
+            raise ctx.error(
+                f"undeclared {'variable' if other.text[:1] == '?' else 'constant'} '{other.raw}'",
+                other,
+                expected="a constant declared in :constants, an object or a parameter",
+            )
 
 
 def read_num(node: SExpr, ctx: Context, scope: Scope, allow_time: bool = False) -> S.NumExpr:

@@ -58,8 +58,10 @@ class SList:
 SExpr = SAtom | SList
 
 
-def _scan(text: str, filename: str):
-    """Yield (kind, lexeme, position): kind is '(', ')' or 'atom'."""
+def _scan(text: str, filename: str, split: list[Position] | None = None):
+    """Yield (kind, lexeme, position): kind is '(', ')' or 'atom'. A '?' inside a word
+    starts a variable, as VAL's lexer reads it (``(=?duration 1)``, ``(at?a)``); each
+    such place goes to ``split``."""
     line, col, i, n = 1, 1, 0, len(text)
     while i < n:
         ch = text[i]
@@ -77,6 +79,10 @@ def _scan(text: str, filename: str):
             start = i
             while i < n and not text[i].isspace() and text[i] not in "();":
                 i += 1
+                if i < n and text[i] == "?":  # no name holds a '?': a variable starts
+                    if split is not None:
+                        split.append(Position(filename, line, col + i - start))
+                    break
             yield "atom", text[start:i], Position(filename, line, col)
             col += i - start
 
@@ -87,6 +93,7 @@ def parse_sexprs(
     stray: list[Position] | None = None,
     joined: list[Position] | None = None,
     fold_case: bool = True,
+    split: list[Position] | None = None,
 ) -> list[SExpr]:
     """All top-level s-expressions of ``text``; raises InputError when unbalanced.
 
@@ -94,10 +101,12 @@ def parse_sexprs(
     published problem files) is recorded there instead of being an error. With
     ``joined`` given, a lone ``?`` followed by a name is read as one variable, as VAL's
     lexer does (``? duration`` in SMTPlan's Toricelli generator), and recorded there.
+    With ``split`` given, every variable written against the word before it
+    (``(=?duration 1)``: two words) is recorded there.
     """
     stack: list[tuple[Position, list[SExpr]]] = []
     top: list[SExpr] = []
-    for kind, lexeme, pos in _scan(text, filename):
+    for kind, lexeme, pos in _scan(text, filename, split):
         if kind == "(":
             if len(stack) >= MAX_DEPTH:
                 raise UnsupportedFeature(
@@ -154,9 +163,10 @@ def read_single(
     stray: list[Position] | None = None,
     joined: list[Position] | None = None,
     fold_case: bool = True,
+    split: list[Position] | None = None,
 ) -> SList:
     """The one top-level list a PDDL file must hold (``what`` names it for messages)."""
-    exprs = parse_sexprs(text, filename, stray, joined, fold_case)
+    exprs = parse_sexprs(text, filename, stray, joined, fold_case, split)
     if not exprs:
         raise InputError(
             f"empty {what} file",

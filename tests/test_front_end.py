@@ -154,6 +154,12 @@ BAD_DOMAINS = [
         "7:38",
         "expected :parameters or :precondition or :effect, found ':effects'",
     ),
+    (
+        "(:action a :parameters (?l - link) :precondition (= ?l nowhere) :effect (p ?l))",
+        "undeclared constant 'nowhere'",
+        "7:58",
+        "expected a constant declared in :constants, an object or a parameter",
+    ),
     ("(:actions a)", "unknown domain section", "7:4", "found ':actions'"),
     (
         "(:process m :parameters (?l - link) :precondition (p ?l) "

@@ -12,9 +12,11 @@ from fractions import Fraction
 import pytest
 
 from smtplan_amao import ir
+from smtplan_amao.encoding_config import EncodingConfig
 from smtplan_amao.errors import ExitCode, InputError, UnsupportedFeature
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import read_plan
+from smtplan_amao.planner import plan_task
 from smtplan_amao.poly import Poly
 from smtplan_amao.validate import validate
 
@@ -197,3 +199,15 @@ def test_huge_power_is_named_instead_of_expanded(write):
     with pytest.raises(UnsupportedFeature) as info:
         load_task(STYLE / "fence-domain.pddl", write("p.pddl", text))
     assert "exponent that is not a natural number <= 32" in str(info.value)
+
+
+def test_a_variable_against_the_word_before_it_starts_a_new_word():
+    """'(=?duration 2)' is '=' and '?duration', '(lit?b)' is 'lit' and '?b' (VAL)."""
+    warnings: list = []
+    task = load("glued", warnings=warnings)
+    (note,) = [w for w in warnings if "'word?name'" in w.message]
+    assert "(2 places, the first here)" in note.message
+    assert (note.position.line, note.position.col) == (10, 17)
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 4))
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    assert [s.action for s in out.plan.steps] == ["(switch-on@start b1)", "(switch-on@end b1)"]
