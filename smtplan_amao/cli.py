@@ -96,6 +96,9 @@ def main(argv: list[str] | None = None) -> int:
     except MemoryError:
         click.echo("error: out of memory", err=True)
         return ExitCode.OUT_OF_MEMORY
+    except OSError as exc:  # an output path that cannot be written: the command line's
+        click.echo(f"error: {exc.filename or 'output'}: {exc.strerror}", err=True)
+        return ExitCode.USAGE
     except Exception as exc:  # noqa: BLE001 - the last line of defence, by design
         if os.environ.get("SMTPLAN_DEBUG"):
             raise

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import resource
 import sys
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -214,7 +215,10 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
     many = len(configs) > 1  # a portfolio (plan_portfolio checks its size)
     warnings: list = []
     timings: dict[str, float] = {}
-    task = load_task(domain, problem, warnings, timings)
+    began, limit = time.time(), opts["time_limit"]
+    with _time_guard(limit):  # grounding a large product of parameters takes long too
+        task = load_task(domain, problem, warnings, timings)
+    left = None if limit is None else max(0.001, limit - (time.time() - began))
     print_warnings(warnings + _inactive_warnings(task, configs))
     verbose = opts["verbose"]
     _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
@@ -228,14 +232,14 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
             config,
             opts["backend"],
             range(opts["bound_min"], opts["bound_max"] + 1, opts["step"]),
-            opts["time_limit"],
+            left,
             emit,
             opts["optimize"],
             _progress(verbose, config.name if many else ""),
             measure=verbose or opts["fmt"] == "json",
         )
 
-    with timed(timings, "plan"), _memory_guard(), _time_guard(opts["time_limit"]):
+    with timed(timings, "plan"), _memory_guard(), _time_guard(left):
         name, out = plan_portfolio(configs, run) if many else (configs[0].name, run(configs[0]))
     out.timings = {**timings, **out.timings}
     _report(out, opts, name if many else None)
@@ -262,11 +266,7 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
                 " searched again with the whole task",
                 err=True,
             )
-    text = None
-    if out.plan is not None:
-        text = write_val(fold(out.plan))  # durative actions as (A args) [d]
-        if opts["plan_file"]:
-            Path(opts["plan_file"]).write_text(text)
+    text = None if out.plan is None else write_val(fold(out.plan))  # (A args) [d]
     if opts["fmt"] == "json":
         data = outcome_json(out)
         if winner:
@@ -281,3 +281,5 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
             click.echo(f"; {out.objective} ({state} at bound {out.bound}, {among})")
     if out.plan is None:
         click.echo(_message(out, opts["bound_max"]), err=True)
+    elif opts["plan_file"]:  # after printing: a path that cannot be written loses nothing
+        Path(opts["plan_file"]).write_text(text)

@@ -169,7 +169,9 @@ def rationalise(
     return None
 
 
-def on_grid(enc: HappeningEncoder, n: int, den: int = 1000) -> Plan | None:
+def on_grid(
+    enc: HappeningEncoder, n: int, den: int = 1000, deadline: float | None = None
+) -> Plan | None:
     """Last resort: ask for a plan at bound ``n`` whose acting and end times are multiples
     of ``1/den`` (integers appear only in this check, under its own assumption)."""
     b = enc.b
@@ -180,7 +182,13 @@ def on_grid(enc: HappeningEncoder, n: int, den: int = 1000) -> Plan | None:
         tick = b.mul([b.num(Fraction(1, den)), b.integer_as_real(smt_name("k", n, den, i))])
         acting = b.or_([v for slot in hv.slots for _, v in slot] + ([b.true] if i == n else []))
         enc.require(b.implies(b.and_([lit, acting]), b.cmp("=", hv.time, tick)))
-    if b.check([enc.end_literal(n), lit], GRID_TIMEOUT) != "sat":
+    left = remaining(deadline)
+    if (
+        b.check(
+            [enc.end_literal(n), lit], GRID_TIMEOUT if left is None else min(GRID_TIMEOUT, left)
+        )
+        != "sat"
+    ):
         return None
     plan, exact = read_plan(enc, n)
     return plan if exact else None
@@ -203,7 +211,7 @@ def decode(
             return rounded
         rational = rationalise(enc, n, deadline=deadline)
         if rational is None:
-            grid = on_grid(enc, n)
+            grid = on_grid(enc, n, deadline=deadline)
             rational = None if grid is None else (grid, n)
         if rational is None:
             raise NoRationalSchedule("no rational schedule near the solver's irrational model")

@@ -233,11 +233,11 @@ class Grounder:
             elif isinstance(item, S.Assignment):
                 out.append(
                     ir.NumericEffect(
-                        self._fluent(item.fluent, b), item.op, self._defined(item.expr, b)
+                        self._fluent(item.fluent, b), item.op, self.defined(item.expr, b)
                     )
                 )
             elif isinstance(item, S.ContinuousEffect):
-                rate = self._defined(item.rate, b) * item.sign
+                rate = self.defined(item.rate, b) * item.sign
                 rates.append(ir.RateTerm(self._fluent(item.fluent, b), rate, item.pos))
             elif isinstance(item, S.When):
                 out.extend(self._when(item, b, rates))
@@ -256,13 +256,15 @@ class Grounder:
         rates.extend(flatten(cond, inner_rates))  # a process splits on ``cond`` (split_rates)
         if not effects:
             return []
-        cond = conj([cond, *divisors_defined(written_exprs(effects, []))])
+        cond = conj([cond, *effects_defined(effects, [])])
         return effects if cond == ir.TRUE else [ir.ConditionalEffect(cond, tuple(effects))]
 
     def _fluent(self, ref: S.FluentRef, b: Binding) -> str:
         return bound_name(ref, b)
 
-    def _defined(self, e: S.NumExpr, b: Binding) -> Poly:
+    def defined(self, e: S.NumExpr, b: Binding) -> Poly:
+        """``e`` as a polynomial; UndefinedValue when it reads a static function that
+        has no initial value."""
         try:
             return self.num(e, b)
         except _Undefined as exc:
@@ -287,3 +289,15 @@ def written_exprs(effects: list[ir.Effect], rates: list[ir.RateTerm]) -> list[Po
     non-zero for the operator to apply)."""
     out = [e.expr for e in effects if isinstance(e, ir.NumericEffect)]
     return out + [r.rate for r in rates]
+
+
+def effects_defined(effects: list[ir.Effect], rates: list[ir.RateTerm]) -> list[ir.Condition]:
+    """Guards without which the unconditional effects have no value: every divisor,
+    and the factor of a ``scale-down``, is non-zero."""
+    guards = divisors_defined(written_exprs(effects, rates))
+    for e in effects:
+        if isinstance(e, ir.NumericEffect) and e.op == "scale-down":
+            guard = ir.Compare("!=", e.expr)
+            if guard not in guards:
+                guards.append(guard)
+    return guards

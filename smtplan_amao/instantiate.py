@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from . import ir
 from . import syntax as S
-from .errors import UnsupportedFeature
+from .errors import InputError, UnsupportedFeature
 from .evaluate import compares_in
-from .ground import Grounder, UndefinedValue, fluent_head, ground_name, written_exprs
+from .ground import Grounder, UndefinedValue, effects_defined, fluent_head, ground_name
 from .prune import prune
 from .read_common import Context
-from .simplify import conj, divisors_defined
+from .simplify import conj
 from .split_rates import split_process
 from .timed_literals import compile_timed_facts
 
@@ -38,7 +38,7 @@ def instantiate(domain: S.Domain, problem: S.Problem, ctx: Context | None = None
                 )
                 continue
             plain = [r for r in rates if isinstance(r, ir.RateTerm)]
-            pre = conj([*divisors_defined(written_exprs(list(effects), plain)), pre])
+            pre = conj([*effects_defined(list(effects), plain), pre])
             if op.kind != "action":
                 _refuse_watched_quotients(pre, g, op)
             if op.kind == "process":
@@ -133,7 +133,17 @@ def _metric(g: Grounder, problem: S.Problem) -> ir.Metric | None:
     if problem.metric is None:
         return None
     direction, expr, text = problem.metric
-    return ir.Metric(direction, None if expr is None else g.num(expr, {}), text)
+    if expr is None:
+        return ir.Metric(direction, None, text)
+    try:
+        return ir.Metric(direction, g.defined(expr, {}), text)
+    except UndefinedValue as exc:
+        raise InputError(
+            f"the metric reads {exc.args[0]}, which has no initial value",
+            getattr(expr, "pos", None),
+            ("problem", "metric"),
+            expected="a function given a value in :init or changed by the plan",
+        ) from None
 
 
 def _mentioned(ops, goal: ir.Condition) -> tuple[set[str], set[str]]:

@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import InputError, Position
+from .exact_number import NumberOutOfRange, exact_number
 
 _TIME = re.compile(r"^(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$|^\d+/\d+$")
 _LINE = re.compile(r"^(?P<time>[^:\s]*)\s*:\s*(?P<body>.*)$")
@@ -175,11 +176,14 @@ def _duration(text: str, source: str, number: int, col: int, required: bool) -> 
 
 
 def _time(text: str, source: str, number: int, col: int) -> Fraction:
-    if not _TIME.match(text):
+    try:
+        value = exact_number(text) if _TIME.match(text) else None
+    except NumberOutOfRange as exc:
+        raise _error(f"time out of range: {exc}", source, number, col, "a number", text) from exc
+    if value is None:
         raise _error(
             "bad time", source, number, col, "a non-negative number such as 1.5 or 3/2", text
         )
-    value = Fraction(text)
     return value
 
 
@@ -207,15 +211,27 @@ def _parse_json(text: str, source: str) -> Plan:
         data = json.loads(text)
         plan = Plan(source=source)
         for happening in data["happenings"]:
-            time = Fraction(happening["time"])
+            time = _json_time(happening["time"])
             for action in happening.get("actions", []):
+                if not isinstance(action, str):
+                    raise TypeError(f'an action must be a string such as "(a x)", not {action!r}')
                 plan.steps.append(PlanStep(time, canonical_action(action)))
         if data.get("end_time") is not None:
-            plan.end_time = Fraction(data["end_time"])
-    except (ValueError, KeyError, TypeError, ZeroDivisionError) as exc:
+            plan.end_time = _json_time(data["end_time"])
+    except (ValueError, KeyError, TypeError, ZeroDivisionError, OverflowError) as exc:
         raise InputError(f"bad JSON plan: {exc}", Position(source, 1, 1), ("plan",)) from exc
     _check_end(plan)
     return plan
+
+
+def _json_time(value: object) -> Fraction:
+    """A time of a JSON plan: a non-negative number, or its text (``"3/2"``)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise TypeError(f"a time must be a number or its text, not {value!r}")
+    exact = exact_number(value) if isinstance(value, str) else Fraction(value)
+    if exact is None or exact < 0:
+        raise ValueError(f"a time must be a non-negative number, not {value!r}")
+    return exact
 
 
 # -- writing ------------------------------------------------------------------

@@ -108,6 +108,11 @@ def read_typed_list(items: tuple[SExpr, ...], ctx: Context, variables: bool) -> 
             atom = expect_atom(node, ctx, what)
             if variables != atom.text.startswith("?"):
                 raise ctx.error(f"expected {what}", atom, expected=what)
+            taken = {p.name for p in result} | {a.text for a in pending}
+            if variables and atom.text in taken:
+                raise ctx.error(
+                    f"variable '{atom.raw}' declared twice", atom, expected="distinct variables"
+                )
             pending.append(atom)
         i += 1
     result.extend(Param(a.text, ("object",), a.pos) for a in pending)

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from . import syntax as S
+from .exact_number import NumberOutOfRange, exact_number
 from .read_common import (
     Context,
     check_declared_types,
@@ -25,6 +26,7 @@ ARITHMETIC = ("+", "-", "*", "/")
 # functions of other PDDL dialects that have no polynomial form
 MATH_FUNCTIONS = ("sin", "cos", "tan", "sqrt", "exp", "log", "abs", "min", "max")
 MAX_POWER = 32  # (^ e n) is expanded into a product of n factors
+MAX_DEGREE = 64  # nested powers beyond this would expand into huge polynomials
 
 
 @dataclass(frozen=True)
@@ -39,11 +41,17 @@ class Scope:
         return Scope(self.domain, {**self.terms, **{p.name: p.types for p in params}})
 
 
-def parse_number(text: str) -> Fraction | None:
+def parse_number(
+    text: str, where: SExpr | None = None, ctx: Context | None = None
+) -> Fraction | None:
+    """The number ``text`` exactly, None if it is none; with ``where`` and ``ctx``, a
+    number with an absurd exponent (``1e999999999``) is an input error there."""
     try:
-        return Fraction(text)
-    except (ValueError, ZeroDivisionError):
-        return None
+        return exact_number(text)
+    except NumberOutOfRange as exc:
+        if where is None or ctx is None:
+            return None
+        raise ctx.error(f"number out of range: {exc}", where, expected="a number") from exc
 
 
 def read_term(node: SExpr, ctx: Context, scope: Scope) -> tuple[str, tuple[str, ...]]:
@@ -217,12 +225,14 @@ def _read_power(node: SList, ctx: Context, scope: Scope, allow_time: bool) -> S.
     """``(^ e n)`` with a constant natural exponent, expanded as a product."""
     if len(node.items) != 3:
         raise ctx.error("malformed '^'", node, expected="(^ expression n)")
-    exponent = parse_number(getattr(node.items[2], "text", ""))
+    exponent = parse_number(getattr(node.items[2], "text", ""), node.items[2], ctx)
     if exponent is None or exponent.denominator != 1 or not 0 <= exponent <= MAX_POWER:
         raise ctx.unsupported(
             f"'^' with an exponent that is not a natural number <= {MAX_POWER}", node
         )
     base = read_num(node.items[1], ctx, scope, allow_time)
+    if degree_bound(base) * exponent > MAX_DEGREE:
+        raise ctx.unsupported(f"a polynomial of degree above {MAX_DEGREE}", node)
     if exponent == 0:
         return S.Num(Fraction(1))
     if exponent == 1:
@@ -239,7 +249,7 @@ def _read_num_atom(node: SAtom, ctx: Context, scope: Scope, allow_time: bool) ->
                 expected="#t only in a process's increase/decrease",
             )
         return S.TimeRef(node.pos)
-    value = parse_number(node.text)
+    value = parse_number(node.text, node, ctx)
     if value is not None:
         return S.Num(value)
     sig = scope.domain.functions.get(node.text)
@@ -249,6 +259,21 @@ def _read_num_atom(node: SAtom, ctx: Context, scope: Scope, allow_time: bool) ->
     raise ctx.error(
         "expected a numeric expression", node, expected="a number, a function term or (+ - * /)"
     )
+
+
+def degree_bound(expr: S.NumExpr) -> int:
+    """An upper bound on the degree of ``expr`` as a polynomial (a quotient or a
+    function call counts as one variable of degree its arguments')."""
+    if isinstance(expr, S.Num):
+        return 0
+    if isinstance(expr, S.Neg):
+        return degree_bound(expr.arg)
+    if isinstance(expr, S.BinOp):
+        degrees = [degree_bound(a) for a in expr.args]
+        return sum(degrees) if expr.op in ("*", "/") else max(degrees)
+    if isinstance(expr, S.MathCall):
+        return max([1, *(degree_bound(a) for a in expr.args)])
+    return 1
 
 
 def mentions_time(expr: S.NumExpr) -> bool:

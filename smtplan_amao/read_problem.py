@@ -81,7 +81,7 @@ def _read_init(problem: S.Problem, lst: SList, scope: Scope, ctx: Context) -> No
     for item in lst.items[1:]:
         fact = expect_list(item, ctx, "an init fact '(p a b)' or '(= (f a) v)'")
         if head_of(fact) == "at" and len(fact.items) == 3 and _is_number(fact.items[1]):
-            time = parse_number(fact.items[1].text)
+            time = parse_number(fact.items[1].text, fact.items[1], ctx)
             inner = expect_list(fact.items[2], ctx, "an init fact")
             if time != 0:
                 _read_timed_fact(problem, time, inner, scope, ctx)
@@ -147,7 +147,7 @@ def _read_init_value(problem: S.Problem, fact: SList, scope: Scope, ctx: Context
     name = sig.name
     args = read_args(target, sig, ctx, scope)
     value_node = fact.items[2]
-    value = parse_number(getattr(value_node, "text", ""))
+    value = parse_number(getattr(value_node, "text", ""), value_node, ctx)
     if value is None:
         raise ctx.error("initial value must be a number", value_node, expected="a number")
     problem.init_values.append(S.InitValue(S.FluentRef(name, args, target.pos), value))

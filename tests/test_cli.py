@@ -95,3 +95,48 @@ def test_validate_with_val_gives_a_second_opinion(capsys):
     assert main(["validate", "--with-val", *args, plan]) == ExitCode.PLAN_INVALID
     out = capsys.readouterr().out
     assert "Plan INVALID" in out and "VAL: invalid" in out
+
+
+def test_an_output_path_that_cannot_be_written_is_a_usage_error(tmp_path, capsys):
+    """The plan is printed before the plan file is written, so it is not lost."""
+    missing = str(tmp_path / "no-such-dir" / "plan.txt")
+    assert main(["plan", TANK_D, TANK_P, "--plan-file", missing]) == ExitCode.USAGE
+    out, err = capsys.readouterr()
+    assert "(open" in out and f"error: {missing}: No such file or directory" in err
+    taken = tmp_path / "a-file"
+    taken.write_text("")
+    assert main(["plan", TANK_D, TANK_P, "--emit-smt2", str(taken)]) == ExitCode.USAGE
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_the_time_limit_covers_grounding(tmp_path, capsys):
+    """Five parameters over 40 objects: 10^8 bindings to ground; the limit ends it."""
+    domain = tmp_path / "d.pddl"
+    domain.write_text(
+        "(define (domain wide) (:predicates (p ?a ?b ?c ?d ?e) (g))\n"
+        "  (:action a :parameters (?a ?b ?c ?d ?e) :precondition (p ?a ?b ?c ?d ?e)"
+        " :effect (g)))"
+    )
+    problem = tmp_path / "p.pddl"
+    objects = " ".join(f"o{k}" for k in range(40))
+    problem.write_text(
+        f"(define (problem w) (:domain wide) (:objects {objects})\n"
+        "  (:init (p o1 o2 o3 o4 o5)) (:goal (g)))"
+    )
+    code = main(["plan", str(domain), str(problem), "--time-limit", "1"])
+    assert code == ExitCode.OUT_OF_TIME, capsys.readouterr().err
+
+
+def test_a_metric_without_a_value_is_an_input_error(tmp_path, capsys):
+    domain = tmp_path / "d.pddl"
+    domain.write_text(
+        "(define (domain um) (:requirements :fluents) (:predicates (on)) (:functions (y))\n"
+        "  (:action start :parameters () :effect (on)))"
+    )
+    problem = tmp_path / "p.pddl"
+    problem.write_text(
+        "(define (problem um1) (:domain um) (:init) (:goal (on))\n (:metric minimize (y)))"
+    )
+    assert main(["parse", str(domain), str(problem)]) == ExitCode.INPUT_ERROR
+    err = capsys.readouterr().err
+    assert f"{problem}:2:20: error: the metric reads (y), which has no initial value" in err

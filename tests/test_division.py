@@ -82,3 +82,16 @@ def test_the_planner_plans_with_a_quotient_by_a_flowing_fluent(backend: str) -> 
 def test_a_quotient_by_a_flowing_fluent_in_a_watched_guard_is_refused() -> None:
     with pytest.raises(UnsupportedFeature, match="in the guard of a divisor of event mark"):
         load_task(HAUL / "watched-domain.pddl", HAUL / "watched-problem.pddl")
+
+
+def test_scale_down_by_zero_is_no_step_of_a_plan() -> None:
+    """``(scale-down (x) (r))`` with ``r = 0`` has no value: halving before the factor
+    is set fails its precondition, and the planner sets it first (was: the planner's
+    model halved first and the validator rejected it, an internal error)."""
+    task = load_task(HAUL / "halve-domain.pddl", HAUL / "halve-problem.pddl")
+    first = validate(task, read_plan(HAUL / "halve-first.plan"))
+    assert first.failure is not None and first.failure.kind == "precondition"
+    assert first.failure.condition == "(!= (r) 0)"
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 4))
+    assert out.status == "plan" and out.report is not None and out.report.valid
+    assert [s.action for s in out.plan.steps] == ["(set-factor)", "(halve)"]

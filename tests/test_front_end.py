@@ -160,6 +160,18 @@ BAD_DOMAINS = [
         "7:58",
         "expected a constant declared in :constants, an object or a parameter",
     ),
+    (
+        "(:action a :parameters (?l - link ?l - link) :effect (p ?l))",
+        "variable '?l' declared twice",
+        "7:37",
+        "expected distinct variables, found '?l'",
+    ),
+    (
+        "(:action a :parameters (?l - link) :effect (assign (angle ?l h) (^ (^ (speed) 32) 3)))",
+        "unsupported PDDL+ feature: a polynomial of degree above 64",
+        "7:67",
+        "found '(^ ...)'",
+    ),
     ("(:actions a)", "unknown domain section", "7:4", "found ':actions'"),
     (
         "(:process m :parameters (?l - link) :precondition (p ?l) "
@@ -201,6 +213,7 @@ BAD_PROBLEMS = [
     ("(p v)", "type mismatch for argument ?l of 'p'", "4:13"),
     ("(> (angle l1) 3)", "wrong number of arguments for 'angle'", "4:13"),
     ("(and (p l1) (at 3 (p l1)))", "unsupported PDDL+ feature: timed conditions", "4:22"),
+    ("(> (speed) 1e999999999)", "number out of range: exponent beyond 1000 (in problem", "4:21"),
 ]
 
 

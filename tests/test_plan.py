@@ -82,6 +82,20 @@ def test_bad_time_message_and_position():
     assert "found 'x1'" in str(err)
 
 
+@pytest.mark.parametrize(
+    ("text", "message", "col"),
+    [
+        ("0: (a)\n1/0: (b)\n", "bad time", 1),  # no value
+        ("0: (a)\n  0/0: (b)\n", "bad time", 3),
+        ("0: (a) [1/0]\n", "bad time", 7),
+        ("0: (a)\n; end 1e999999999\n", "time out of range: exponent beyond 1000", 7),
+    ],
+)
+def test_times_without_a_usable_value(text: str, message: str, col: int):
+    err = bad(text)
+    assert err.message == message and err.position.col == col, str(err)
+
+
 def test_negative_time_rejected():
     err = bad("-1: (a)\n")
     assert err.message == "bad time" and err.position.line == 1
@@ -153,9 +167,22 @@ def test_json_writer_and_reader_round_trip():
     assert again.end() == 2
 
 
-def test_bad_json_plan():
-    with pytest.raises(InputError, match="bad JSON plan"):
-        parse_plan('{"happenings": [{"time": "x"}]}', "p.json")
+@pytest.mark.parametrize(
+    ("text", "why"),
+    [
+        ('{"happenings": [{"time": "x"}]}', "non-negative number"),
+        ('{"happenings": [{"time": 0, "actions": [null]}]}', "must be a string"),
+        ('{"happenings": [{"time": 0, "actions": [123]}]}', "must be a string"),
+        ('{"happenings": [{"time": Infinity, "actions": ["(a)"]}]}', "Infinity"),
+        ('{"happenings": [{"time": 0, "actions": ["(a)"]}], "end_time": 1e400}', "Infinity"),
+        ('{"happenings": [{"time": -1, "actions": ["(a)"]}]}', "non-negative number"),
+        ('{"happenings": [{"time": [1], "actions": ["(a)"]}]}', "number or its text"),
+    ],
+)
+def test_bad_json_plan(text: str, why: str):
+    with pytest.raises(InputError, match="bad JSON plan") as info:
+        parse_plan(text, "p.json")
+    assert why in str(info.value)
 
 
 def test_enhsp_steps_after_the_last_wait_extend_the_end():
