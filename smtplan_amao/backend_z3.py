@@ -9,6 +9,7 @@ solver that checks under assumptions and reads exact model values.
 from __future__ import annotations
 
 import sys
+import threading
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -16,6 +17,7 @@ from typing import Any
 import z3
 
 Term = Any
+INTERRUPT_GRACE_S = 0.5  # after z3's own timeout, the interrupt of a check that missed it
 PREPROCESS = ("simplify", "propagate-values", "solve-eqs")
 _COMPARE = {
     "<": z3.Z3_mk_lt,
@@ -178,7 +180,18 @@ class Z3Backend:
         if timeout_s is not None:
             self.solver.set("timeout", max(1, int(timeout_s * 1000)))
         self.reason = ""
-        result = self.solver.check(*assumptions)
+        # z3's own timeout is not watched everywhere (nonlinear arithmetic of high
+        # degree); an interrupt a little later answers "unknown" all the same
+        watchdog = None
+        if timeout_s is not None:
+            watchdog = threading.Timer(timeout_s + INTERRUPT_GRACE_S, self.ctx.interrupt)
+            watchdog.daemon = True
+            watchdog.start()
+        try:
+            result = self.solver.check(*assumptions)
+        finally:
+            if watchdog is not None:
+                watchdog.cancel()
         if result == z3.unknown:
             self.reason = self.solver.reason_unknown()
         if result == z3.sat:

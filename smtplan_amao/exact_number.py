@@ -19,7 +19,10 @@ class NumberOutOfRange(ValueError):
 
 def exact_number(text: str) -> Fraction | None:
     """``text`` as a Fraction, None when it is not a number (or divides by zero);
-    NumberOutOfRange when its exponent is too large to be meant."""
+    NumberOutOfRange when its exponent is too large to be meant. Python's digit
+    separators (``1_0``) are no PDDL."""
+    if "_" in text:
+        return None
     exponent = _EXPONENT.search(text)
     if exponent is not None and abs(int(exponent.group(1))) > MAX_EXPONENT:
         if _is_decimal(text[: exponent.start()]):

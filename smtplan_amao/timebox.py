@@ -16,6 +16,10 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
+# Python ignores an exception raised in a ``__del__`` (z3 frees its solvers there): the
+# alarm repeats at this interval until the block has left, so one swallowed is no loss
+REPEAT_S = 0.1
+
 
 class Expired(Exception):
     """The time box ran out before its block finished."""
@@ -38,7 +42,7 @@ def timebox(
 
     began = time.monotonic()
     previous = signal.signal(signal.SIGALRM, expire)
-    outer_left, _ = signal.setitimer(signal.ITIMER_REAL, seconds)
+    outer_left, _ = signal.setitimer(signal.ITIMER_REAL, seconds, REPEAT_S)
     if outer_left and outer_left <= seconds:  # the outer alarm comes first: keep it
         signal.setitimer(signal.ITIMER_REAL, outer_left)
         signal.signal(signal.SIGALRM, previous)

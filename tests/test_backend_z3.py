@@ -38,3 +38,21 @@ def test_a_context_in_cyclic_garbage_outlives_its_objects() -> None:
     del held
     _checked()
     assert len(backend_z3._HELD) == 1
+
+
+def test_a_check_that_misses_z3s_own_timeout_is_interrupted() -> None:
+    """Some of z3's procedures do not watch its timeout; the watchdog interrupts the
+    check a little after it (here z3 never hears of the timeout at all)."""
+    b = Z3Backend()
+    n = 11  # 11 pigeons, 10 holes: far beyond a second for z3's search
+    holes = [[b.boolean(f"p{i}_{j}") for j in range(n - 1)] for i in range(n)]
+    for row in holes:
+        b.constrain(b.or_(row))
+    for j in range(n - 1):
+        for i in range(n):
+            for k in range(i + 1, n):
+                b.constrain(b.or_([b.not_(holes[i][j]), b.not_(holes[k][j])]))
+    b.solver.set = lambda *args, **kwargs: None
+    assert b.check([], 0.2) == "unknown" and "interrupt" in b.reason
+    b.constrain(b.false)
+    assert b.check([], None) == "unsat"  # the interrupt is spent: later checks run

@@ -68,3 +68,17 @@ def test_the_exception_raised_can_be_chosen() -> None:
         time.sleep(10)
     with pytest.raises(_Outer), timebox(0, _Outer):
         pass
+
+
+class _SlowToFree:
+    def __del__(self) -> None:
+        time.sleep(0.3)  # the alarm falls in here, and Python ignores what __del__ raises
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
+def test_an_expiry_swallowed_by_a_finaliser_is_raised_again() -> None:
+    """z3 frees its solvers in ``__del__``; an alarm that lands there must not be lost."""
+    with pytest.raises(Expired), timebox(0.1):
+        _SlowToFree()  # freed at once, while the alarm goes off
+        while True:
+            time.sleep(0.01)
