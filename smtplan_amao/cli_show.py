@@ -14,6 +14,7 @@ import click
 
 from . import ir
 from .errors import ExitCode, InputError
+from .exact_number import NumberOutOfRange, exact_number
 from .kinematics import Chain, discover_chain
 from .pipeline import load_task
 from .plan import format_time, read_plan
@@ -35,9 +36,11 @@ def _exact(text: str | None, what: str) -> Fraction | None:
     if text is None:
         return None
     try:
-        value = Fraction(text)
-    except (ValueError, ZeroDivisionError):
-        raise click.BadParameter(f"{what} must be a number such as 0.5 or 1/3") from None
+        value = exact_number(text)
+    except NumberOutOfRange:
+        value = None
+    if value is None:
+        raise click.BadParameter(f"{what} must be a number such as 0.5 or 1/3")
     if value <= 0:
         raise click.BadParameter(f"{what} must be positive")
     return value

@@ -114,3 +114,5 @@ def test_cli_trajectory(tmp_path, capsys):
     assert json.loads(captured.out)["rows"][-1]["kind"] == "failure"
     assert "drawn up to the failure" in captured.err or "INVALID" in captured.err
     assert main(["trajectory", DOMAIN, PROBLEM, VALID, "--step", "-1"]) == ExitCode.USAGE
+    for absurd in ("1e999999999", "1/0", "1_0"):  # refused before any number is built
+        assert main(["trajectory", DOMAIN, PROBLEM, VALID, "--step", absurd]) == ExitCode.USAGE
