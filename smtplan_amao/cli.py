@@ -97,14 +97,20 @@ def main(argv: list[str] | None = None) -> int:
         click.echo("error: out of memory", err=True)
         return ExitCode.OUT_OF_MEMORY
     except OSError as exc:  # an output path that cannot be written: the command line's
-        click.echo(f"error: {exc.filename or 'output'}: {exc.strerror}", err=True)
+        if exc.filename is None:  # not about a path given to us: a bug
+            return _internal(exc)
+        click.echo(f"error: {exc.filename}: {exc.strerror}", err=True)
         return ExitCode.USAGE
     except Exception as exc:  # noqa: BLE001 - the last line of defence, by design
-        if os.environ.get("SMTPLAN_DEBUG"):
-            raise
-        click.echo(f"internal error: {type(exc).__name__}: {exc}", err=True)
-        return ExitCode.INTERNAL_ERROR
+        return _internal(exc)
     return code if isinstance(code, int) else ExitCode.OK
+
+
+def _internal(exc: Exception) -> int:
+    if os.environ.get("SMTPLAN_DEBUG"):
+        raise exc
+    click.echo(f"internal error: {type(exc).__name__}: {exc}", err=True)
+    return ExitCode.INTERNAL_ERROR
 
 
 if __name__ == "__main__":

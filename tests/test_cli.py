@@ -140,3 +140,14 @@ def test_a_metric_without_a_value_is_an_input_error(tmp_path, capsys):
     assert main(["parse", str(domain), str(problem)]) == ExitCode.INPUT_ERROR
     err = capsys.readouterr().err
     assert f"{problem}:2:20: error: the metric reads (y), which has no initial value" in err
+
+
+def test_an_os_error_about_no_path_is_an_internal_error(monkeypatch, capsys):
+    from smtplan_amao import cli_plan
+
+    def broken(*args, **kwargs):
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(cli_plan, "load_task", broken)
+    assert main(["plan", TANK_D, TANK_P]) == ExitCode.INTERNAL_ERROR
+    assert "internal error: OSError" in capsys.readouterr().err
