@@ -70,16 +70,15 @@ class HappeningEncoder:
             cond_vars(p.precondition) & self.process_writes for p in self.task.processes
         )
         self.feedback = config.settle_rounds > 0 and self.steering
-        # after an action: readers of what actions write, and every event whose right
-        # limit depends on the motion (an action may start or stop processes)
-        self.moved = [e for e in self.task.events if self.motion_dependent(e.precondition)]
-        self.after_action = unique(
-            [e for v in sorted(writes) for e in self.readers.get(v, [])] + self.moved
-        )
         # invariants are judged once per happening, after its last slot (the validator:
         # after the last action of the instant, with the motion that follows it)
         self.invariants = [e for e in self.task.events if e.invariant]
-        self.after_action = [e for e in self.after_action if not e.invariant]
+        self.plain_events = [e for e in self.task.events if not e.invariant]
+        # after an action: readers of what actions write, and every event whose right
+        # limit depends on the motion (an action may start or stop processes)
+        self.moved = [e for e in self.task.events if self.motion_dependent(e.precondition)]
+        readers = [e for v in sorted(writes) for e in self.readers.get(v, [])]
+        self.after_action = [e for e in unique(readers + self.moved) if not e.invariant]
         self.derivs: dict = {}
         # every settling encoded without the rounds from the exact truth, to add them later
         self.settlings: list[tuple[dict[str, Term], SymState, list[ir.GroundProcess]]] = []
@@ -146,8 +145,7 @@ class HappeningEncoder:
         depth = self.config.max_taylor_degree
         pre = self._acts_before(i, hv)
         before = Motion(self.field, pre, self.derivs, depth)
-        plain = [e for e in self.task.events if not e.invariant]
-        state = cascade(self, i, "c0", hv.state_in, before, plain, hv)
+        state = cascade(self, i, "c0", hv.state_in, before, self.plain_events, hv)
         signals = [v for _, v in hv.fired]
         if i > 0:
             prev = self.happenings[i - 1].acts

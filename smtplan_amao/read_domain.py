@@ -108,13 +108,16 @@ def read_root(text: str, filename: str, what: str, ctx: Context, fold_case: bool
     root = read_single(text, filename, what, stray, joined, fold_case, split)
     for pos in stray:
         ctx.warn(f"')' too many after the end of the {what} ignored", pos)
-    if joined:
-        places = f" ({len(joined)} places, the first here)" if len(joined) > 1 else ""
-        ctx.warn(f"'? name' read as the variable '?name', as VAL reads it{places}", joined[0])
-    if split:
-        places = f" ({len(split)} places, the first here)" if len(split) > 1 else ""
-        ctx.warn(f"'word?name' read as 'word ?name', as VAL reads it{places}", split[0])
+    _warn_once(ctx, joined, "'? name' read as the variable '?name', as VAL reads it")
+    _warn_once(ctx, split, "'word?name' read as 'word ?name', as VAL reads it")
     return root
+
+
+def _warn_once(ctx: Context, places: list, message: str) -> None:
+    """One warning for a quirk met at ``places``, at the first of them."""
+    if places:
+        more = f" ({len(places)} places, the first here)" if len(places) > 1 else ""
+        ctx.warn(message + more, places[0])
 
 
 def _read_header(root: SList, ctx: Context, kind: str) -> str:
