@@ -24,6 +24,7 @@ from .encode_effects import apply_guarded
 from .encode_flows import act_symbol, check_polynomial, polynomial_part, vector_field
 from .encode_order import HappeningVars, order_after, separate
 from .encode_terms import Conditions, Motion, SymState, smt_name
+from .encode_wait import waiting_points, waiting_start
 from .encode_zero import ZeroCrossing
 from .encoding_config import EncodingConfig
 from .evaluate import compares_in
@@ -53,6 +54,8 @@ class HappeningEncoder:
         self.field = vector_field(self.task.processes)
         self.zero = ZeroCrossing(self, self.task, self.field, config)
         self.happenings: list[HappeningVars] = []
+        # the empty plan's happenings, where happening 0 may start (``wait_points``)
+        self.waits = waiting_points(task, config.wait_points)
         self.constraints: list[Term] = []
         self.readers = self._readers()
         writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))
@@ -125,7 +128,8 @@ class HappeningEncoder:
         """Add the next happening (and the interval before it); return its index."""
         i = len(self.happenings)
         if i == 0:
-            hv = HappeningVars(self.b.num(0), self.initial_state())
+            start = waiting_start(self.b, self.task, self.initial_state(), self.waits, self.require)
+            hv = HappeningVars(*start)
         else:
             prev = self.happenings[i - 1]
             time = self.b.real(smt_name("t", i))

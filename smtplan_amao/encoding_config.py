@@ -50,6 +50,7 @@ class EncodingConfig:
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
+    wait_points: int = 0  # happening 0 may start at one of this many happenings of the empty plan
     random_seed: int = 0  # z3's random seed (restarts count up from it); pysmt ignores it
 
     @property
@@ -73,6 +74,8 @@ class EncodingConfig:
             )
         if self.random_seed < 0:
             raise InputError("random_seed must not be negative", found=str(self.random_seed))
+        if self.wait_points < 0:
+            raise InputError("wait_points must not be negative", found=str(self.wait_points))
         if self.settle_rounds < 0:
             raise InputError("settle_rounds must not be negative")
         if self.activity_rounds < 0 or self.rounds_on_rejection < 0:

@@ -1,0 +1,94 @@
+"""Waiting points: the happenings of the empty plan, offered as starts of the search.
+
+Until its first action a PDDL+ world moves by its processes and events alone: that is
+the empty plan, which the validator simulates exactly. Each of its happenings (a link
+of the AMAO object coming to rest under gravity, a wrap) costs the encoding a happening
+of its own although nothing is chosen there, and the number of happenings is what makes
+a bound dear. With ``wait_points = K`` happening 0 may instead start at any of the
+first ``K`` of them: its time and state are the simulated ones, chosen by a one-hot
+selection ``wait.k``, so a plan that lets the world settle before acting spends one
+happening on the wait. A plan is found at a bound no larger than without the switch.
+
+Only points with a rational time and rational values are offered (constants keep the
+formula as it was), and the simulation ends at its first failure (a violated
+``:constraint``, a livelock, motion it cannot simulate exactly), after ``K`` points, or
+when nothing switches any more before :data:`HORIZON`.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+from . import ir
+from .backend_registry import Backend
+from .encode_terms import SymState, smt_name
+from .evaluate import State
+from .plan import Plan
+from .validate import simulate
+
+Term = Any
+HORIZON = Fraction(10**9)  # far beyond any AMAO plan; no happening is simulated after it
+
+
+def waiting_points(task: ir.Task, limit: int) -> list[tuple[Fraction, State]]:
+    """The first ``limit`` happenings of the empty plan after time 0 (time, state after
+    their events), before any failure, with rational time and values only."""
+    if limit <= 0 or not task.processes:
+        return []
+    report = simulate(task, Plan(end_time=HORIZON), max_happenings=limit + 1)
+    stop = report.failure.time if report.failure is not None else HORIZON
+    points = []
+    for happening in report.happenings[1:]:
+        if not happening.time < stop or len(points) == limit:
+            break
+        state = happening.state
+        if state is not None and _rational(happening.time, state):
+            points.append((happening.time, state))
+    return points
+
+
+def _rational(time: Any, state: State) -> bool:
+    values = state.values.values()
+    return isinstance(time, Fraction) and all(isinstance(v, Fraction) for v in values)
+
+
+def waiting_start(
+    b: Backend,
+    task: ir.Task,
+    initial: SymState,
+    points: list[tuple[Fraction, State]],
+    require: Any,
+) -> tuple[Term, SymState]:
+    """Time and state of happening 0: the initial ones, or those of one waiting point.
+
+    What is the same at every point and at the start stays the constant it was."""
+    if not points:
+        return b.num(0), initial
+    chosen = [b.boolean(smt_name("wait", k + 1)) for k in range(len(points))]
+    for k, var in enumerate(chosen):  # at most one point (a ladder, as the action slots)
+        if k:
+            require(b.implies(var, b.not_(b.or_(chosen[:k]))))
+
+    def pick(at_point: list[Term], start: Term) -> Term:
+        term = start
+        for var, value in reversed(list(zip(chosen, at_point, strict=True))):
+            term = b.ite(var, value, term)
+        return term
+
+    time = pick([b.num(t) for t, _ in points], b.num(0))
+    values: dict[str, Term] = {}
+    for name, start in initial.values.items():
+        if name in task.atoms:
+            truth = [name in s.true for _, s in points]
+            if all(t == (name in task.init_true) for t in truth):
+                values[name] = start  # the same everywhere: the constant it was
+            else:
+                values[name] = pick([b.true if t else b.false for t in truth], start)
+            continue
+        at = [s.values.get(name) for _, s in points]
+        if name in task.init_values and all(v == task.init_values[name] for v in at):
+            values[name] = start
+        else:  # undefined at the start, or assigned at a point: the point's value
+            values[name] = pick([start if v is None else b.num(v) for v in at], start)
+    return time, SymState(values)
