@@ -252,6 +252,8 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
     if opts["verbose"]:
         for name, seconds in out.timings.items():
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
+        if out.waiting_points:
+            click.echo(f"waiting points: {out.waiting_points}", err=True)
         if out.rejected:  # models the validator rejected, excluded before this answer
             click.echo(f"rejected models: {len(out.rejected)}", err=True)
         if out.resettled:  # the search started again with the exact settling

@@ -13,6 +13,7 @@ assumption literal ``end_n``. See ``encodings/README.md`` for the switches.
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 from . import ir
@@ -55,7 +56,9 @@ class HappeningEncoder:
         self.zero = ZeroCrossing(self, self.task, self.field, config)
         self.happenings: list[HappeningVars] = []
         # the empty plan's happenings, where happening 0 may start (``wait_points``)
+        began = time.perf_counter()
         self.waits = waiting_points(task, config.wait_points)
+        self.wait_s = time.perf_counter() - began
         self.constraints: list[Term] = []
         self.readers = self._readers()
         writes = set().union(*(effect_writes(a.effects) for a in self.task.actions))

@@ -7,16 +7,20 @@ of its own although nothing is chosen there, and the number of happenings is wha
 a bound dear. With ``wait_points = K`` happening 0 may instead start at any of the
 first ``K`` of them: its time and state are the simulated ones, chosen by a one-hot
 selection ``wait.k``, so a plan that lets the world settle before acting spends one
-happening on the wait. A plan is found at a bound no larger than without the switch.
+happening on the wait. A plan whose first action comes at or after a point offered
+needs no more happenings than without the switch.
 
-Only points with a rational time and rational values are offered (constants keep the
-formula as it was), and the simulation ends at its first failure (a violated
-``:constraint``, a livelock, motion it cannot simulate exactly), after ``K`` points, or
-when nothing switches any more before :data:`HORIZON`.
+Only points with rational values are offered (constants keep the formula as it was);
+a point at rest reached at an irrational instant (MCUA: a link comes to rest under
+uniform acceleration) is offered at a rational instant just after it. The simulation
+ends at its first failure (a violated ``:constraint``, a livelock, motion it cannot
+simulate exactly), after ``K`` points, or when nothing switches any more before
+:data:`HORIZON`.
 """
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from typing import Any
 
@@ -25,32 +29,44 @@ from .backend_registry import Backend
 from .encode_terms import SymState, smt_name
 from .evaluate import State
 from .plan import Plan
+from .roots import compare, to_float
 from .validate import simulate
 
 Term = Any
 HORIZON = Fraction(10**9)  # far beyond any AMAO plan; no happening is simulated after it
+GRID = Fraction(1, 1000)  # an irrational instant of rest is offered rounded up to this
 
 
 def waiting_points(task: ir.Task, limit: int) -> list[tuple[Fraction, State]]:
     """The first ``limit`` happenings of the empty plan after time 0 (time, state after
-    their events), before any failure, with rational time and values only."""
+    their events), before any failure, with rational values only. A point at rest (no
+    process active) at an irrational instant is offered at the next multiple of
+    :data:`GRID` (its state holds until an action); one in motion is left out."""
     if limit <= 0 or not task.processes:
         return []
     report = simulate(task, Plan(end_time=HORIZON), max_happenings=limit + 1)
     stop = report.failure.time if report.failure is not None else HORIZON
     points = []
     for happening in report.happenings[1:]:
-        if not happening.time < stop or len(points) == limit:
+        if compare(happening.time, stop) >= 0 or len(points) == limit:
             break
-        state = happening.state
-        if state is not None and _rational(happening.time, state):
-            points.append((happening.time, state))
+        time, state = happening.time, happening.state
+        if state is None or not all(isinstance(v, Fraction) for v in state.values.values()):
+            continue
+        if not isinstance(time, Fraction):
+            if happening.processes:
+                continue
+            time = rational_above(time)
+        points.append((time, state))
     return points
 
 
-def _rational(time: Any, state: State) -> bool:
-    values = state.values.values()
-    return isinstance(time, Fraction) and all(isinstance(v, Fraction) for v in values)
+def rational_above(x: Any) -> Fraction:
+    """The least multiple of :data:`GRID` at or above the exact number ``x``."""
+    guess = Fraction(math.floor(to_float(x) / GRID)) * GRID - GRID
+    while compare(guess, x) < 0:
+        guess += GRID
+    return guess
 
 
 def waiting_start(

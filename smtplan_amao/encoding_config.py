@@ -50,7 +50,7 @@ class EncodingConfig:
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
-    wait_points: int = 0  # happening 0 may start at one of this many happenings of the empty plan
+    wait_points: int = 64  # happening 0 may start at one of this many happenings of the empty plan
     random_seed: int = 0  # z3's random seed (restarts count up from it); pysmt ignores it
 
     @property

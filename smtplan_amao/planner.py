@@ -57,6 +57,7 @@ class Outcome:
     rejected: list[str] = field(default_factory=list)  # models the validator rejected
     cone_rejected: int = 0  # ... in a first search with the cone of influence, given up
     resettled: int = 0  # models rejected before the search restarted with settle_rounds = 1
+    waiting_points: int = 0  # happenings of the empty plan offered as starts (``wait_points``)
 
     @property
     def exit_code(self) -> int:
@@ -122,6 +123,9 @@ def _plan_task(
     if target is not None and not metric_fluents(target) <= set(enc.task.fluents):
         target = None
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
+    if enc.waits:  # part of the setup: the empty plan simulated for ``wait_points``
+        out.timings["wait points"] = enc.wait_s
+    out.waiting_points = len(enc.waits)
     decoded, todo = None, search.bounds
     while decoded is None:
         result = deepen(enc, todo, deadline, search.emit_dir, search.on_bound, search.measure)

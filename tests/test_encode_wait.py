@@ -12,12 +12,14 @@ from pathlib import Path
 
 import pytest
 
-from smtplan_amao.encode_wait import waiting_points
+from smtplan_amao.encode_wait import HORIZON, rational_above, waiting_points
 from smtplan_amao.encoding_config import EncodingConfig, get_preset
 from smtplan_amao.errors import InputError
 from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import Plan
 from smtplan_amao.planner import plan_task
-from smtplan_amao.validate import validate
+from smtplan_amao.roots import compare
+from smtplan_amao.validate import simulate, validate
 
 from .conftest import FIXTURES
 
@@ -25,6 +27,7 @@ REPO = Path(__file__).resolve().parent.parent
 
 WAIT = FIXTURES / "wait"
 WAITING = EncodingConfig(wait_points=32)
+PLAIN = get_preset("no-wait")
 
 
 def task_of(problem: str):
@@ -46,7 +49,7 @@ def test_the_limit_bounds_the_points() -> None:
 
 def test_a_plan_that_waits_needs_one_happening_for_the_wait() -> None:
     task = task_of("seal")
-    plain = plan_task(task, EncodingConfig(), bounds=range(4))
+    plain = plan_task(task, PLAIN, bounds=range(4))
     waiting = plan_task(task, WAITING, bounds=range(4))
     assert (plain.bound, waiting.bound) == (2, 0)
     assert waiting.plan is not None and validate(task, waiting.plan).valid
@@ -67,18 +70,46 @@ def test_a_world_at_rest_offers_no_point() -> None:
     assert waiting_points(task, 32) == []
 
 
-def test_only_rational_points_are_offered() -> None:
-    """Under uniform acceleration a link comes to rest at an irrational instant."""
-    task = load_task(
+def mcua_task():
+    return load_task(
         REPO / "domains/mcua-modified.pddl",
         REPO / "instances/problems/modified/mcua-0.5/n03-t1.pddl",
     )
-    for time, state in waiting_points(task, 32):
-        assert isinstance(time, Fraction)
-        assert all(isinstance(v, Fraction) for v in state.values.values())
+
+
+def test_a_rest_at_an_irrational_instant_is_offered_just_after_it() -> None:
+    """Under uniform acceleration the links come to rest at irrational instants; the
+    points in motion there are left out, the last one (all at rest) is rounded up."""
+    task = mcua_task()
+    report = simulate(task, Plan(end_time=HORIZON), max_happenings=40)
+    rest = report.happenings[-2]
+    assert not isinstance(rest.time, Fraction) and rest.processes == ()
+    points = waiting_points(task, 32)
+    assert len(points) == 1
+    time, state = points[0]
+    assert time == rational_above(rest.time) and compare(time, rest.time) > 0
+    assert state == rest.state
+    assert all(isinstance(v, Fraction) for v in state.values.values())
+
+
+def test_rational_above_is_the_least_multiple_of_the_grid() -> None:
+    import sympy
+
+    assert rational_above(sympy.sqrt(2)) == Fraction(1415, 1000)
+    assert rational_above(Fraction(1, 2)) == Fraction(1, 2)
+
+
+def test_a_plan_after_an_irrational_rest_validates() -> None:
+    task = mcua_task()
+    plain = plan_task(task, PLAIN, bounds=range(4))
+    waiting = plan_task(task, WAITING, bounds=range(4))
+    assert waiting.plan is not None and validate(task, waiting.plan).valid
+    assert waiting.bound < plain.bound
+    assert min(s.time for s in waiting.plan.steps) >= Fraction(26131, 1000)
 
 
 def test_the_preset_and_a_negative_count() -> None:
-    assert get_preset("wait-points").wait_points == 32
+    assert get_preset("default").wait_points == EncodingConfig().wait_points == 64
+    assert PLAIN.wait_points == 0
     with pytest.raises(InputError, match="wait_points"):
         EncodingConfig(wait_points=-1)
