@@ -171,6 +171,15 @@ def _inactive_warnings(task: ir.Task, configs: list[EncodingConfig]) -> list[War
     ]
 
 
+def _list_encodings(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
+    """Eager: the presets are listed before DOMAIN and PROBLEM are asked for."""
+    if not value or ctx.resilient_parsing:
+        return
+    for name, preset in presets().items():
+        click.echo(f"{name}: {preset.description}")
+    ctx.exit(0)
+
+
 @click.command("plan")
 @click.argument("domain", type=click.Path(dir_okay=False))
 @click.argument("problem", type=click.Path(dir_okay=False))
@@ -198,17 +207,20 @@ def _inactive_warnings(task: ir.Task, configs: list[EncodingConfig]) -> list[War
     f"auto: the metric if the problem has one, for half the search's time (1 to "
     f"{AUTO_BUDGET_S:g} s).",
 )
-@click.option("--list-encodings", is_flag=True, help="List the presets and exit.")
+@click.option(
+    "--list-encodings",
+    is_flag=True,
+    is_eager=True,
+    expose_value=False,
+    callback=_list_encodings,
+    help="List the presets and exit (DOMAIN and PROBLEM not needed).",
+)
 @click.option("-v", "--verbose", is_flag=True, help="Timing of every phase, formula sizes.")
 @click.pass_context
 def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
     """Plan DOMAIN/PROBLEM; print a plan that our validator accepts."""
     from .cli import print_warnings
 
-    if opts["list_encodings"]:
-        for name, preset in presets().items():
-            click.echo(f"{name}: {preset.description}")
-        return
     if opts["bound_min"] > opts["bound_max"]:
         raise InputError("--bound-min is larger than --bound-max")
     configs = [get_preset(name.strip()) for name in opts["encoding"].split(",")]

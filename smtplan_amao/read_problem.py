@@ -153,7 +153,9 @@ def _read_init_value(problem: S.Problem, fact: SList, scope: Scope, ctx: Context
     problem.init_values.append(S.InitValue(S.FluentRef(name, args, target.pos), value))
 
 
-def _read_metric(lst: SList, scope: Scope, ctx: Context) -> tuple[str, S.NumExpr | None, str]:
+def _read_metric(
+    lst: SList, scope: Scope, ctx: Context
+) -> tuple[str, S.NumExpr | None, str] | None:
     if len(lst.items) != 3:
         raise ctx.error("malformed :metric", lst, expected="(:metric minimize expression)")
     direction = expect_atom(lst.items[1], ctx, "minimize or maximize").text
@@ -170,7 +172,21 @@ def _read_metric(lst: SList, scope: Scope, ctx: Context) -> tuple[str, S.NumExpr
             "not the plan's end time",
             body.pos,
         )
+    elif "total-time" not in scope.domain.functions and _mentions_total_time(body):
+        # a plan is still a plan: only the optimisation is left out, and said so
+        ctx.warn(
+            f"unsupported PDDL+ feature: a metric that combines (total-time) with other "
+            f"terms, {text}: ignored (--optimize metric has nothing to optimise)",
+            body.pos,
+        )
+        return None
     return direction, read_num(body, ctx, scope), text
+
+
+def _mentions_total_time(node) -> bool:
+    if isinstance(node, SList):
+        return any(_mentions_total_time(item) for item in node.items)
+    return node.raw == "total-time"
 
 
 def _render(node) -> str:

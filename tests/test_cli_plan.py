@@ -169,3 +169,9 @@ def test_out_of_memory() -> None:
         )
         assert proc.returncode == ExitCode.OUT_OF_MEMORY, proc.stderr
         assert "out of memory" in proc.stderr and proc.stdout == ""
+
+
+def test_list_encodings_needs_no_domain_or_problem(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["--list-encodings"], capsys)
+    names = [line.split(":")[0] for line in out.splitlines()]
+    assert code == 0 and names[0] == "default" and "no-wait" in names

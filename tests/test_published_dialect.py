@@ -143,3 +143,13 @@ def test_a_domain_function_named_total_time_is_the_metric_not_the_end_time():
     out = planner.plan_task(task, EncodingConfig(), bounds=range(0, 3), optimize="auto")
     assert out.status == "plan" and out.report is not None and out.report.valid
     assert [s.action for s in out.plan.steps] == ["(fast)"]  # 3 against 10: the metric
+
+
+def test_a_metric_mixing_total_time_with_fluents_is_named_and_ignored():
+    warnings: list = []
+    task = load("mixed-metric", "mixed-metric", warnings)
+    assert task.metric is None
+    found = [m for m in messages(warnings) if "combines (total-time)" in m]
+    assert len(found) == 1 and "unsupported PDDL+ feature" in found[0]
+    out = planner.plan_task(task, EncodingConfig(), bounds=range(0, 3), optimize="auto")
+    assert out.status == "plan" and out.report is not None and out.report.valid
