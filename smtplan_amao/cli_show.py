@@ -150,7 +150,15 @@ def trajectory(
 
     task, chain, report = _load(domain, problem, plan_file, horizontal_plane, vertical_plane)
     assert report is not None
-    traj = tr.build(task, report, chain, _exact(step, "--step"))
+    every = _exact(step, "--step")
+    if every is not None and every > 0:
+        count = tr.sample_count(tr.end_of(report), every)
+        if count > tr.MAX_SAMPLES:
+            raise click.BadParameter(
+                f"{step} gives {count} samples up to the end; at most {tr.MAX_SAMPLES}",
+                param_hint="--step",
+            )
+    traj = tr.build(task, report, chain, every)
     traj.meta = {"domain": domain, "problem": problem, "plan": plan_file}
     text = tr.render(traj, fmt)
     if out is None:

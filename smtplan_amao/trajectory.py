@@ -15,6 +15,7 @@ import csv
 import functools
 import io
 import json
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -55,6 +56,14 @@ class Trajectory:
 def end_of(report: ValidationReport) -> Num:
     """The last instant of the trajectory: the end time, or the failure's time."""
     return report.end_time if report.failure is None else report.failure.time
+
+
+MAX_SAMPLES = 100_000  # a step that asks for more is refused (rows of exact states)
+
+
+def sample_count(end: Num, step: Fraction) -> int:
+    """How many multiples of ``step`` lie in ``[0, end]`` (``step > 0``)."""
+    return math.floor(Fraction(to_float(end)) / step) + 1
 
 
 def sample_times(end: Num, step: Fraction) -> list[Fraction]:

@@ -116,3 +116,8 @@ def test_cli_trajectory(tmp_path, capsys):
     assert main(["trajectory", DOMAIN, PROBLEM, VALID, "--step", "-1"]) == ExitCode.USAGE
     for absurd in ("1e999999999", "1/0", "1_0"):  # refused before any number is built
         assert main(["trajectory", DOMAIN, PROBLEM, VALID, "--step", absurd]) == ExitCode.USAGE
+
+
+def test_a_step_that_asks_for_too_many_samples_is_refused(capsys):
+    assert main(["trajectory", DOMAIN, PROBLEM, VALID, "--step", "1e-9"]) == ExitCode.USAGE
+    assert "at most 100000" in capsys.readouterr().err
