@@ -195,7 +195,7 @@ def _check_end(plan: Plan) -> None:
         raise _error(
             "plan end time is before the last step",
             plan.source,
-            last.line,
+            last.line or 1,  # a JSON plan has no lines: its first
             1,
             f"an end time >= {format_time(last.time)}",
             format_time(plan.end_time),

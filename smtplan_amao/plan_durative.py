@@ -10,7 +10,7 @@ same ground action (one ground action never overlaps itself).
 from __future__ import annotations
 
 from . import ir
-from .errors import InputError
+from .errors import InputError, Position
 from .plan import Plan, PlanStep
 
 START, END = "@start", "@end"
@@ -45,8 +45,11 @@ def unfold(plan: Plan, durative: set[str]) -> Plan:
             steps.append(step)
             continue
         if step.duration is None:
+            where = Position(plan.source, step.line, 1) if step.line else None
             raise InputError(
                 f"durative action {step.action} without a duration",
+                where,
+                ("plan",),
                 expected="t: (A args) [duration]",
                 found=step.action,
             )

@@ -82,6 +82,14 @@ def test_a_durative_step_needs_its_duration() -> None:
         unfold(plan, durative_names(task))
 
 
+def test_a_durative_step_without_its_duration_is_named_by_its_line() -> None:
+    task = _task("powerplant", "powerplant")
+    plan = parse_plan("; a plan\n0: (run-engine e1)\n; end 20\n", source="p.plan")
+    with pytest.raises(InputError) as info:
+        unfold(plan, durative_names(task))
+    assert str(info.value).startswith("p.plan:2:1: error: durative action (run-engine e1)")
+
+
 @pytest.mark.parametrize(
     ("domain", "problem"),
     [("powerplant", "powerplant"), ("tap", "tap-drain"), ("tap", "tap-empty"), ("fuel", "fuel")],

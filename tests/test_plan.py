@@ -189,3 +189,9 @@ def test_enhsp_steps_after_the_last_wait_extend_the_end():
     text = "0.0: (start l1)\n0.0: -----waiting---- [2.5]\n2.5: (stop l1)\n"
     assert parse_plan(text).end() == F(5, 2)
     assert parse_plan("0.0: -----waiting---- [1.0]\n3.0: (a)\n").end() == 3
+
+
+def test_a_json_plan_ending_before_its_last_step_is_placed_at_its_first_line():
+    err = bad('{"happenings": [{"time": "5", "actions": ["(b)"]}], "end_time": "3"}')
+    assert err.message == "plan end time is before the last step"
+    assert (err.position.line, err.position.col) == (1, 1)
