@@ -56,6 +56,12 @@ def test_a_plan_that_waits_needs_one_happening_for_the_wait() -> None:
     assert [(s.time, s.action) for s in waiting.plan.steps] == [(Fraction(5), "(seal)")]
 
 
+def test_pysmt_agrees() -> None:
+    task = task_of("seal")
+    outcome = plan_task(task, WAITING, backend="pysmt", bounds=range(4))
+    assert outcome.bound == 0 and outcome.plan is not None and validate(task, outcome.plan).valid
+
+
 def test_acting_at_time_0_stays_possible() -> None:
     task = task_of("plug")
     outcome = plan_task(task, WAITING, bounds=range(4))
