@@ -14,13 +14,15 @@ Only points with rational values are offered (constants keep the formula as it w
 a point at rest reached at an irrational instant (MCUA: a link comes to rest under
 uniform acceleration) is offered at a rational instant just after it. The simulation
 ends at its first failure (a violated ``:constraint``, a livelock, motion it cannot
-simulate exactly), after ``K`` points, or when nothing switches any more before
-:data:`HORIZON`.
+simulate exactly), after ``K`` points, after :data:`BUDGET_S` seconds (sympy's exact
+roots of high-degree motion can be slow; the only part that depends on the machine), or
+when nothing switches any more before :data:`HORIZON`.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from fractions import Fraction
 from typing import Any
 
@@ -35,6 +37,7 @@ from .validate import simulate
 Term = Any
 HORIZON = Fraction(10**9)  # far beyond any AMAO plan; no happening is simulated after it
 GRID = Fraction(1, 1000)  # an irrational instant of rest is offered rounded up to this
+BUDGET_S = 5.0  # the simulation stops at its first happening after this (slow exact roots)
 
 
 def waiting_points(task: ir.Task, limit: int) -> list[tuple[Fraction, State]]:
@@ -44,20 +47,23 @@ def waiting_points(task: ir.Task, limit: int) -> list[tuple[Fraction, State]]:
     :data:`GRID` (its state holds until an action); one in motion is left out."""
     if limit <= 0 or not task.processes:
         return []
-    report = simulate(task, Plan(end_time=HORIZON), max_happenings=limit + 1)
-    stop = report.failure.time if report.failure is not None else HORIZON
+    budget = time.monotonic() + BUDGET_S
+    report = simulate(task, Plan(end_time=HORIZON), max_happenings=limit + 1, deadline=budget)
+    failure = report.failure
+    # a failure's happening is not a point; the budget stops after a complete one
+    stop = failure.time if failure is not None and failure.kind != "budget" else HORIZON
     points = []
     for happening in report.happenings[1:]:
         if compare(happening.time, stop) >= 0 or len(points) == limit:
             break
-        time, state = happening.time, happening.state
+        at, state = happening.time, happening.state
         if state is None or not all(isinstance(v, Fraction) for v in state.values.values()):
             continue
-        if not isinstance(time, Fraction):
+        if not isinstance(at, Fraction):
             if happening.processes:
                 continue
-            time = rational_above(time)
-        points.append((time, state))
+            at = rational_above(at)
+        points.append((at, state))
     return points
 
 
@@ -92,7 +98,7 @@ def waiting_start(
             term = b.ite(var, value, term)
         return term
 
-    time = pick([b.num(t) for t, _ in points], b.num(0))
+    start_time = pick([b.num(t) for t, _ in points], b.num(0))
     values: dict[str, Term] = {}
     for name, start in initial.values.items():
         if name in task.atoms:
@@ -107,4 +113,4 @@ def waiting_start(
             values[name] = start
         else:  # undefined at the start, or assigned at a point: the point's value
             values[name] = pick([start if v is None else b.num(v) for v in at], start)
-    return time, SymState(values)
+    return start_time, SymState(values)

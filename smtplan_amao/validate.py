@@ -61,6 +61,7 @@ Semantics, case by case:
 
 from __future__ import annotations
 
+import time
 from fractions import Fraction
 
 from . import ir, simstep
@@ -104,8 +105,11 @@ class _Stop(Exception):
 class _Run:
     """One simulation: current time, state, active processes, trace."""
 
-    def __init__(self, task: ir.Task, max_cascade: int, max_happenings: int) -> None:
+    def __init__(
+        self, task: ir.Task, max_cascade: int, max_happenings: int, deadline: float | None = None
+    ) -> None:
         self.task, self.max_cascade, self.max_happenings = task, max_cascade, max_happenings
+        self.deadline = deadline  # time.monotonic() after which the run stops (a budget)
         self.time: Num = Fraction(0)
         self.state = initial_state(task)
         self.dyn: Dynamics = Dynamics((), {})
@@ -181,6 +185,8 @@ class _Run:
         while compare(self.time, target) < 0:
             if len(self.trace) > self.max_happenings:
                 raise self.fail("zeno", f"more than {self.max_happenings} happenings (Zeno?)")
+            if self.deadline is not None and time.monotonic() > self.deadline:
+                raise self.fail("budget", "the simulation's time budget ran out")
             horizon = normalize(target - self.time)
             change = simstep.next_change(self.task, self.state, self.dyn, horizon)
             if change is None:  # nothing switches before the target: flow there
@@ -207,10 +213,12 @@ def simulate(
     check_goal: bool = False,
     max_cascade: int = MAX_CASCADE,
     max_happenings: int = MAX_HAPPENINGS,
+    deadline: float | None = None,
 ) -> ValidationReport:
-    """Run ``plan`` on ``task``; with ``until``, stop at that time (a plan prefix)."""
+    """Run ``plan`` on ``task``; with ``until``, stop at that time (a plan prefix); with
+    ``deadline`` (``time.monotonic()``), fail as ``budget`` at the first happening after it."""
     plan = unfold(plan, durative_names(task))  # (A args) [d] as A@start, A@end
-    run = _Run(task, max_cascade, max_happenings)
+    run = _Run(task, max_cascade, max_happenings, deadline)
     end = plan.end() if until is None else until
     try:
         _execute(run, plan, end)
@@ -234,10 +242,10 @@ def _execute(run: _Run, plan: Plan, end: Num) -> None:
     groups = [(t, s) for t, s in plan.happenings() if compare(t, end) <= 0]
     happening = run.open_happening()
     run.cascade(happening, not groups or compare(groups[0][0], 0) > 0)
-    for time, steps in groups:
-        if compare(time, run.time) > 0:
+    for instant, steps in groups:
+        if compare(instant, run.time) > 0:
             run.close(happening)
-            run.move_to(time)
+            run.move_to(instant)
             happening = run.open_happening()
             run.cascade(happening, final=False)
         for k, step in enumerate(steps):

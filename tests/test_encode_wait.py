@@ -119,3 +119,19 @@ def test_the_preset_and_a_negative_count() -> None:
     assert PLAIN.wait_points == 0
     with pytest.raises(InputError, match="wait_points"):
         EncodingConfig(wait_points=-1)
+
+
+def test_the_simulation_stops_at_its_budget(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A clock that moves one second per reading: the budget of 1.5 s runs out after the
+    first happening (at 2), which is kept."""
+    import itertools
+    import time
+
+    import smtplan_amao.encode_wait as wait
+
+    ticks = itertools.count()
+    monkeypatch.setattr(time, "monotonic", lambda: float(next(ticks)))
+    monkeypatch.setattr(wait, "BUDGET_S", 1.5)
+    assert [t for t, _ in waiting_points(task_of("seal"), 32)] == [2]
+    monkeypatch.setattr(wait, "BUDGET_S", 0.0)
+    assert waiting_points(task_of("seal"), 32) == []
