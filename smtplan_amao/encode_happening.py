@@ -14,6 +14,7 @@ assumption literal ``end_n``. See ``encodings/README.md`` for the switches.
 from __future__ import annotations
 
 import time
+from fractions import Fraction
 from typing import Any
 
 from . import ir
@@ -28,7 +29,7 @@ from .encode_terms import Conditions, Motion, SymState, smt_name
 from .encode_wait import waiting_points, waiting_start
 from .encode_zero import ZeroCrossing
 from .encoding_config import EncodingConfig
-from .evaluate import compares_in
+from .evaluate import State, compares_in
 from .simplify import conjuncts
 
 Term = Any
@@ -41,6 +42,7 @@ class HappeningEncoder:
         config: EncodingConfig,
         backend: Backend,
         also: frozenset[str] = frozenset(),
+        waits: list[tuple[Fraction, State]] | None = None,
     ) -> None:
         self.original = task  # ``also``: fluents to keep beyond the goal's cone (a metric)
         self.task = cone_of_influence(task, also) if config.cone_of_influence else task
@@ -55,9 +57,10 @@ class HappeningEncoder:
         self.field = vector_field(self.task.processes)
         self.zero = ZeroCrossing(self, self.task, self.field, config)
         self.happenings: list[HappeningVars] = []
-        # the empty plan's happenings, where happening 0 may start (``wait_points``)
+        # the empty plan's happenings, where happening 0 may start (``wait_points``); an
+        # encoder built again for the same task is given those of the first one
         began = time.perf_counter()
-        self.waits = waiting_points(task, config.wait_points)
+        self.waits = waiting_points(task, config.wait_points) if waits is None else waits
         self.wait_s = time.perf_counter() - began
         self.constraints: list[Term] = []
         self.readers = self._readers()

@@ -157,7 +157,8 @@ def _plan_task(
         if decoded is None and len(out.rejected) > seen and _settles_lazily(enc):
             # the validator met what the cheaper formula leaves out: the exact one,
             # from the first bound again (the two formulas differ, not only add)
-            enc = _encoder(task, replace(config, settle_rounds=1), search, also)
+            exact = replace(config, settle_rounds=1)  # the same task: the same waiting points
+            enc = _encoder(task, exact, search, also, enc.waits)
             todo, out.resettled, out.rejected = search.bounds, len(out.rejected), []
     plan, report = decoded
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
@@ -177,12 +178,16 @@ def _plan_task(
 
 
 def _encoder(
-    task: ir.Task, config: EncodingConfig, search: Search, also: frozenset[str]
+    task: ir.Task,
+    config: EncodingConfig,
+    search: Search,
+    also: frozenset[str],
+    waits: list | None = None,
 ) -> HappeningEncoder:
     backend = make_backend(search.backend, config.solver_preprocess)
     if config.random_seed and backend.can_reseed:  # before any assertion: a fresh solver
         backend.reseed(config.random_seed)
-    return HappeningEncoder(task, config, backend, also)
+    return HappeningEncoder(task, config, backend, also, waits)
 
 
 def _settles_lazily(enc: HappeningEncoder) -> bool:
