@@ -7,6 +7,7 @@ from fractions import Fraction
 from typing import Any, Protocol
 
 from .backend_pysmt import PysmtBackend
+from .backend_yices import YicesBackend
 from .backend_z3 import Z3Backend
 from .errors import InputError
 
@@ -45,7 +46,11 @@ class Backend(Protocol):
     def size(self) -> tuple[int, int]: ...
 
 
-BACKENDS: dict[str, Callable[[bool], Backend]] = {"z3": Z3Backend, "pysmt": PysmtBackend}
+BACKENDS: dict[str, Callable[[bool], Backend]] = {
+    "z3": Z3Backend,
+    "pysmt": PysmtBackend,
+    "yices": YicesBackend,  # the optional extra 'yices'
+}
 
 
 def make_backend(name: str, preprocess: bool = False) -> Backend:

@@ -3,6 +3,7 @@
 Planners by name:
 
 * ``smtplan:PRESET``: our ``plan`` command (a subprocess) with an encoding preset;
+  ``smtplan@BACKEND:PRESET`` with another back end (``smtplan@yices:default``);
 * ``enhsp-0.15:CONFIG`` / ``enhsp-0.10:CONFIG`` (``enhsp:CONFIG`` is 0.15), or
   ``enhsp@/path/to.jar:CONFIG``: ENHSP run with Java (see :mod:`smtplan_amao.enhsp`);
 * ``cmd:TEMPLATE``: any command, ``{domain}``, ``{problem}`` and ``{plan}`` replaced by
@@ -40,6 +41,7 @@ class PlannerSpec:
     kind: str  # smtplan, enhsp, cmd
     config: str  # preset, ENHSP configuration or the command template
     jar: str = ""  # ENHSP only: a known name or a path
+    backend: str = "z3"  # ours only: --backend
 
 
 @dataclass
@@ -55,6 +57,8 @@ def parse_planner(text: str) -> PlannerSpec:
     head, _, rest = text.partition(":")
     if head == "smtplan":
         return PlannerSpec(text, "smtplan", rest or "default")
+    if head.startswith("smtplan@"):
+        return PlannerSpec(text, "smtplan", rest or "default", backend=head[len("smtplan@") :])
     if head == "cmd":
         if "{problem}" not in rest:
             raise ValueError(f"{text!r}: a cmd: template needs at least {{problem}}")
@@ -65,7 +69,7 @@ def parse_planner(text: str) -> PlannerSpec:
         jar, dot, config = text[len("enhsp@") :].partition(".jar")
         return PlannerSpec(text, "enhsp", config.removeprefix(":") or "default", jar + dot)
     raise ValueError(
-        f"unknown planner {text!r}: smtplan:PRESET, enhsp-0.15:CONFIG, "
+        f"unknown planner {text!r}: smtplan:PRESET, smtplan@BACKEND:PRESET, enhsp-0.15:CONFIG, "
         "enhsp-0.10:CONFIG, enhsp@JAR:CONFIG or cmd:TEMPLATE"
     )
 
@@ -84,9 +88,12 @@ def check_planner(spec: PlannerSpec) -> str | None:
             return str(exc)
         return None if shutil.which("java") else "ENHSP needs Java (no java on PATH)"
     if spec.kind == "smtplan":
+        from .backend_registry import BACKENDS
         from .encoding_config import presets
 
         unknown = [name for name in spec.config.split(",") if name not in presets()]
+        if spec.backend not in BACKENDS:
+            return f"unknown backend {spec.backend!r} (one of {', '.join(sorted(BACKENDS))})"
         return f"unknown encoding preset {unknown[0]!r}" if unknown else None
     return None
 

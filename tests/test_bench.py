@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from smtplan_amao.bench_runs import execute, parse_planner
+from smtplan_amao.bench_runs import check_planner, execute, parse_planner
 from smtplan_amao.bench_spawn import Limits
 from smtplan_amao.bench_study import Study, load_suite, read_records, run_study
 from smtplan_amao.cli import main
@@ -70,6 +70,10 @@ def cmd(suite: Path, script: str) -> str:
 def test_parse_planner_names() -> None:
     assert parse_planner("smtplan:no-cone").config == "no-cone"
     assert parse_planner("smtplan").config == "default"
+    assert parse_planner("smtplan").backend == "z3"
+    spec = parse_planner("smtplan@yices:no-cone")
+    assert (spec.kind, spec.backend, spec.config) == ("smtplan", "yices", "no-cone")
+    assert "unknown backend" in (check_planner(parse_planner("smtplan@cvc9:default")) or "")
     spec = parse_planner("enhsp-0.10:gbfs-hadd")
     assert (spec.kind, spec.jar, spec.config) == ("enhsp", "enhsp-0.10", "gbfs-hadd")
     assert parse_planner("enhsp:default").jar == "enhsp-0.15"

@@ -31,6 +31,7 @@ def test_backends_and_incrementality_agree(domain: str, problem: str) -> None:
     base = verdicts(domain, problem, "z3", EncodingConfig())
     assert base[-1] == "sat"
     assert verdicts(domain, problem, "pysmt", EncodingConfig()) == base
+    assert verdicts(domain, problem, "yices", EncodingConfig()) == base
     assert verdicts(domain, problem, "z3", EncodingConfig(incremental=False)) == base
 
 

@@ -35,7 +35,7 @@ def solve(domain: str, problem: str, backend: str = "z3", config: EncodingConfig
     return task, enc, result
 
 
-@pytest.mark.parametrize("backend", ["z3", "pysmt"])
+@pytest.mark.parametrize("backend", ["z3", "pysmt", "yices"])
 @pytest.mark.parametrize(("domain", "problem", "bound"), CASES)
 def test_minimal_bound_and_valid_plan(domain: str, problem: str, bound: int, backend: str) -> None:
     task, enc, result = solve(domain, problem, backend)

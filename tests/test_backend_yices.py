@@ -1,0 +1,92 @@
+"""The Yices back end: its logic, its values, its timeout, and plans it finds validated."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from smtplan_amao import backend_yices
+from smtplan_amao.backend_yices import YicesBackend, YicesFailed, _number, _parse
+from smtplan_amao.errors import InputError
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_a_linear_formula_is_checked_as_qf_lra_and_its_values_are_exact() -> None:
+    b = YicesBackend()
+    x, p = b.real("x"), b.boolean("p")
+    b.constrain(b.implies(p, b.cmp(">", b.mul([b.num(3), x]), b.num(7))))
+    b.constrain(b.cmp("<", x, b.num(Fraction(5, 2))))
+    assert b.check([p], None) == "sat"
+    assert b.logic == "QF_LRA"
+    value = b.value(x)
+    assert isinstance(value, Fraction) and Fraction(7, 3) < value < Fraction(5, 2)
+    assert b.value(p) is True
+    assert b.check([b.cmp(">", x, b.num(3))], None) == "unsat"  # the assumption only
+    assert b.check([], None) == "sat"
+
+
+def test_a_product_of_unknowns_switches_to_qf_nra() -> None:
+    b = YicesBackend()
+    x = b.real("x")
+    b.constrain(b.cmp("=", b.mul([x, x]), b.num(2)))
+    assert b.check([b.cmp(">", x, b.num(0))], None) == "sat"
+    assert b.logic == "QF_NRA"
+    assert abs(float(b.value(x)) - 2**0.5) < 1e-6  # irrational: a float, not a Fraction
+
+
+def test_a_check_past_its_timeout_is_unknown_and_the_process_is_gone() -> None:
+    b = YicesBackend()
+    pigeons, holes = 12, 11  # the pigeonhole principle: exponential for CDCL solvers
+    at = [[b.boolean(f"p{i}h{j}") for j in range(holes)] for i in range(pigeons)]
+    for row in at:
+        b.constrain(b.or_(row))
+    for j in range(holes):
+        for i in range(pigeons):
+            for k in range(i):
+                b.constrain(b.not_(b.and_([at[i][j], at[k][j]])))
+    assert b.check([], 0.2) == "unknown"
+    assert b.reason == "timeout" and b.proc is None
+    b.reset()
+    b.constrain(at[0][0])
+    assert b.check([], None) == "sat"
+
+
+def test_yices_answers_are_read_exactly() -> None:
+    assert _number(_parse("((x (/ 10 3)))")[0][1]) == Fraction(10, 3)
+    assert _number(_parse("((x (- (/ 1 4))))")[0][1]) == Fraction(-1, 4)
+    assert _number(_parse("((x 2.5))")[0][1]) == Fraction(5, 2)
+    assert _number(_parse("((p false))")[0][1]) is False
+    with pytest.raises(ValueError):
+        _number(_parse("((x (root-obj (+ (^ x 2) (- 2)) 2)))")[0][1])
+
+
+def test_an_error_of_yices_is_reported() -> None:
+    b = YicesBackend()
+    b.constrain(b.cmp(">", b.real("x"), b.num(0)))
+    b.sent.append("(assert (> undeclared 0))\n")
+    with pytest.raises(YicesFailed, match="undeclared"):
+        b.check([], None)
+
+
+def test_without_the_binary_the_backend_names_the_extra(monkeypatch) -> None:
+    monkeypatch.setattr(backend_yices, "BINARY", "no-such-yices-binary")
+    with pytest.raises(InputError, match="yices"):
+        YicesBackend()
+
+
+def test_the_cli_prints_a_validated_plan_with_yices() -> None:
+    run = subprocess.run(
+        [sys.executable, "-m", "smtplan_amao.cli", "plan", "--backend", "yices"]
+        + [str(ROOT / "domains/mcu-modified.pddl")]
+        + [str(ROOT / "instances/problems/modified/mcu-1/n03-t1.pddl"), "--format", "json"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert '"status": "plan"' in run.stdout.replace("'", '"')
