@@ -14,7 +14,7 @@ effects that cannot be reconciled (two different ``assign`` values, or an
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 from math import isqrt
@@ -91,6 +91,21 @@ def compare_holds(op: ir.CompareOp, sign: int) -> bool:
 def holds(cond: ir.Condition, state: State) -> bool:
     """Exact truth of a ground condition."""
     return holds_with(cond, state, lambda c: exact_sign(value(c.expr, state)))
+
+
+def exact_signs(state: State) -> Callable[[ir.Compare], int]:
+    """``sign_of(compare)`` exactly in ``state``, each expression evaluated once (the
+    preconditions of a ground task share most of their comparisons: one per link and
+    threshold, read by dozens of processes)."""
+    memo: dict[Poly, int] = {}
+
+    def sign_of(cmp: ir.Compare) -> int:
+        found = memo.get(cmp.expr)
+        if found is None:
+            found = memo[cmp.expr] = exact_sign(value(cmp.expr, state))
+        return found
+
+    return sign_of
 
 
 def holds_with(cond: ir.Condition, state: State, sign_of: Any) -> bool:

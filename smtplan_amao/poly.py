@@ -54,12 +54,13 @@ def _invert(value: Any) -> Any:
 class Poly:
     """A polynomial ``sum(coefficient * monomial)`` kept in canonical form."""
 
-    __slots__ = ("terms", "_hash")
+    __slots__ = ("terms", "_hash", "_variables")
 
     def __init__(self, terms: Mapping[Monomial, Fraction] | None = None) -> None:
         clean = {m: Fraction(c) for m, c in (terms or {}).items() if c != 0}
         self.terms: dict[Monomial, Fraction] = dict(sorted(clean.items()))
         self._hash = hash(tuple(self.terms.items()))
+        self._variables: frozenset[str] | None = None
 
     # -- construction -------------------------------------------------------
     @staticmethod
@@ -137,7 +138,9 @@ class Poly:
 
     def variables(self) -> frozenset[str]:
         """The fluents read (through a reciprocal, those of its divisor)."""
-        return frozenset(f for m in self.terms for v, _ in m for f in fluents_of(v))
+        if self._variables is None:  # a Poly is never changed: computed once
+            self._variables = frozenset(f for m in self.terms for v, _ in m for f in fluents_of(v))
+        return self._variables
 
     def degree(self) -> int:
         """Total degree; a reciprocal counts as nonlinear (degree 2) in its divisor."""

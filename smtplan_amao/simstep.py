@@ -15,7 +15,7 @@ from fractions import Fraction
 from typing import Any
 
 from . import ir
-from .evaluate import State, compares_in, holds, holds_with
+from .evaluate import State, compares_in, exact_signs, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, trajectories
 from .poly import Poly
 from .roots import Num, compare, exact_sign, normalize, roots_in
@@ -31,15 +31,25 @@ class Dynamics:
     rates: Rates
 
 
-def right_signs(state: State, rates: Rates) -> Callable[[ir.Compare], int]:
-    """``sign_of(compare)``: the sign of each comparison on ``(t, t + eps)``."""
+def right_signs(
+    state: State, rates: Rates, exact: Callable[[ir.Compare], int] | None = None
+) -> Callable[[ir.Compare], int]:
+    """``sign_of(compare)``: the sign of each comparison on ``(t, t + eps)``; one that
+    reads no moving fluent keeps its sign now (``exact``, the state's shared memo)."""
     traj = trajectories(rates, state.values)
+    moving = frozenset(traj)
+    now = exact or exact_signs(state)
     memo: dict[Poly, int] = {}
 
     def sign_of(cmp: ir.Compare) -> int:
-        if cmp.expr not in memo:
-            memo[cmp.expr] = _first_sign(along(cmp.expr, traj, state.values))
-        return memo[cmp.expr]
+        found = memo.get(cmp.expr)
+        if found is None:
+            if cmp.expr.variables() & moving:
+                found = _first_sign(along(cmp.expr, traj, state.values))
+            else:
+                found = now(cmp)
+            memo[cmp.expr] = found
+        return found
 
     return sign_of
 
@@ -67,21 +77,23 @@ def enabled_events(
     events: Sequence[ir.GroundEvent], state: State, dyn: Dynamics
 ) -> list[ir.GroundEvent]:
     """The events enabled at ``state`` (one shared trajectory for all of them)."""
-    sign_of = right_signs(state, dyn.rates) if dyn.rates else None
+    exact = exact_signs(state)
+    sign_of = right_signs(state, dyn.rates, exact) if dyn.rates else None
     return [
         e
         for e in events
-        if holds(e.precondition, state)
+        if holds_with(e.precondition, state, exact)
         or (sign_of is not None and holds_with(e.precondition, state, sign_of))
     ]
 
 
 def settle(task: ir.Task, state: State) -> Dynamics | None:
     """The fixpoint of process activity at ``state``; None if it does not settle."""
-    active = tuple(p.name for p in task.processes if holds(p.precondition, state))
+    exact = exact_signs(state)
+    active = tuple(p.name for p in task.processes if holds_with(p.precondition, state, exact))
     for _ in range(MAX_SETTLE):
         rates = _rates_of(task, active)
-        sign_of = right_signs(state, rates)
+        sign_of = right_signs(state, rates, exact)
         now = tuple(p.name for p in task.processes if holds_with(p.precondition, state, sign_of))
         if now == active:
             return Dynamics(active, rates)
@@ -190,7 +202,7 @@ def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
     events = [e for e in task.events if maybe(e.precondition, state) is None]
     if enabled_events(events, state, dyn):
         return True
-    sign_of = right_signs(state, dyn.rates)
+    sign_of = right_signs(state, dyn.rates)  # (a new state: its own memo)
     active = set(dyn.active)
     procs = [p for p in task.processes if maybe(p.precondition, state) is None]
     return any((p.name in active) != holds_with(p.precondition, state, sign_of) for p in procs)

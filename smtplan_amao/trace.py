@@ -52,6 +52,19 @@ class Failure:
         return text + "\n  state:\n    " + self.state.describe().replace("\n", "\n    ")
 
 
+@dataclass(frozen=True)
+class Checkpoint:
+    """The simulation right before the plan's steps at ``instant``: the state, the
+    activity and the trace there (the last happening, at ``instant``, with the events
+    that fired before the steps). A plan with the same steps before ``instant`` and
+    some step at it is simulated on from here as from the start."""
+
+    instant: Num
+    state: State
+    dynamics: Any
+    trace: tuple[Happening, ...]
+
+
 @dataclass
 class ValidationReport:
     plan: Plan
@@ -59,6 +72,7 @@ class ValidationReport:
     final_state: State
     failure: Failure | None
     end_time: Num
+    checkpoints: list[Checkpoint] = field(default_factory=list)
 
     @property
     def valid(self) -> bool:

@@ -61,6 +61,7 @@ Semantics, case by case:
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from fractions import Fraction
 
@@ -81,7 +82,7 @@ from .plan import Plan, PlanStep
 from .plan_durative import durative_names, unfold
 from .roots import Num, compare, normalize
 from .simstep import Dynamics, enabled_events, settle
-from .trace import Failure, Happening, ValidationReport
+from .trace import Checkpoint, Failure, Happening, ValidationReport
 
 __all__ = [
     "Failure",
@@ -114,6 +115,18 @@ class _Run:
         self.state = initial_state(task)
         self.dyn: Dynamics = Dynamics((), {})
         self.trace: list[Happening] = []
+        self.checkpoints: list[Checkpoint] = []
+
+    def mark(self, instant: Num) -> None:
+        """A checkpoint right before the steps at ``instant`` (its happening is open)."""
+        trace = (*self.trace[:-1], _snapshot(self.trace[-1]))
+        self.checkpoints.append(Checkpoint(instant, self.state, self.dyn, trace))
+
+    def restore(self, point: Checkpoint) -> Happening:
+        """Continue from ``point``: its open happening, copied (the run adds to it)."""
+        self.time, self.state, self.dyn = point.instant, point.state, point.dynamics
+        self.trace = [*point.trace[:-1], _snapshot(point.trace[-1])]
+        return self.trace[-1]
 
     def fail(self, kind: str, message: str, condition: str | None = None) -> _Stop:
         if self.trace:
@@ -202,6 +215,11 @@ class _Run:
                 self.close(happening)
 
 
+def _snapshot(happening: Happening) -> Happening:
+    lists = {k: list(getattr(happening, k)) for k in ("actions", "events", "order")}
+    return dataclasses.replace(happening, **lists)
+
+
 def _add(a: Num, b: Num) -> Num:
     return normalize(a + b)
 
@@ -214,14 +232,17 @@ def simulate(
     max_cascade: int = MAX_CASCADE,
     max_happenings: int = MAX_HAPPENINGS,
     deadline: float | None = None,
+    resume: Checkpoint | None = None,
 ) -> ValidationReport:
     """Run ``plan`` on ``task``; with ``until``, stop at that time (a plan prefix); with
-    ``deadline`` (``time.monotonic()``), fail as ``budget`` at the first happening after it."""
+    ``deadline`` (``time.monotonic()``), fail as ``budget`` at the first happening after
+    it; with ``resume`` (a checkpoint of another plan whose steps before its instant are
+    this plan's, and which has steps at that instant too), start there."""
     plan = unfold(plan, durative_names(task))  # (A args) [d] as A@start, A@end
     run = _Run(task, max_cascade, max_happenings, deadline)
     end = plan.end() if until is None else until
     try:
-        _execute(run, plan, end)
+        _execute(run, plan, end, resume)
         if check_goal and not holds(task.goal, run.state):
             raise run.fail(
                 "goal", "goal does not hold", show_condition(failing_part(task.goal, run.state))
@@ -235,19 +256,26 @@ def simulate(
         failure = run.fail("unsupported", f"cannot simulate exactly: {exc.message}").failure
     except _Stop as stop:
         failure = stop.failure
-    return ValidationReport(plan, run.trace, run.state, failure, end)
+    return ValidationReport(plan, run.trace, run.state, failure, end, run.checkpoints)
 
 
-def _execute(run: _Run, plan: Plan, end: Num) -> None:
+def _execute(run: _Run, plan: Plan, end: Num, resume: Checkpoint | None = None) -> None:
     groups = [(t, s) for t, s in plan.happenings() if compare(t, end) <= 0]
-    happening = run.open_happening()
-    run.cascade(happening, not groups or compare(groups[0][0], 0) > 0)
+    if resume is None:
+        happening = run.open_happening()
+        run.cascade(happening, not groups or compare(groups[0][0], 0) > 0)
+    else:
+        groups = [(t, s) for t, s in groups if compare(t, resume.instant) >= 0]
+        if not groups or compare(groups[0][0], resume.instant) != 0:
+            raise ValueError("a plan resumed at a checkpoint has steps at its instant")
+        happening = run.restore(resume)
     for instant, steps in groups:
         if compare(instant, run.time) > 0:
             run.close(happening)
             run.move_to(instant)
             happening = run.open_happening()
             run.cascade(happening, final=False)
+            run.mark(instant)
         for k, step in enumerate(steps):
             run.act(step, happening, final=k == len(steps) - 1)
     run.close(happening)
@@ -263,9 +291,11 @@ def validate(
     plan: Plan,
     max_cascade: int = MAX_CASCADE,
     max_happenings: int = MAX_HAPPENINGS,
+    resume: Checkpoint | None = None,
 ) -> ValidationReport:
-    """Simulate the whole plan and check the goal at its end time."""
-    return simulate(task, plan, None, True, max_cascade, max_happenings)
+    """Simulate the whole plan (from ``resume``, see :func:`simulate`) and check the
+    goal at its end time."""
+    return simulate(task, plan, None, True, max_cascade, max_happenings, resume=resume)
 
 
 def state_at(task: ir.Task, report: ValidationReport, time: Num) -> State:

@@ -77,7 +77,7 @@ def test_a_validation_that_outlasts_the_budget_is_cut_short(monkeypatch) -> None
     report = validate(task, padded)
     finished = []
 
-    def slow_validate(task, plan):  # stands for an exact validation taking minutes
+    def slow_validate(task, plan, resume=None):  # stands for an exact validation taking minutes
         time.sleep(30)
         finished.append(plan)
         return report
