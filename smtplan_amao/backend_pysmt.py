@@ -23,7 +23,7 @@ Term = Any
 class PysmtBackend:
     name = "pysmt"
 
-    def __init__(self, preprocess: bool = False, solver_name: str = "z3") -> None:
+    def __init__(self, preprocess: Any = False, solver_name: str = "z3") -> None:
         self.preprocess = preprocess  # pysmt hands the formula to the solver as it is
         self.env = Environment()
         self.mgr = self.env.formula_manager

@@ -46,15 +46,16 @@ class Backend(Protocol):
     def size(self) -> tuple[int, int]: ...
 
 
-BACKENDS: dict[str, Callable[[bool], Backend]] = {
+BACKENDS: dict[str, Callable[[Any], Backend]] = {
     "z3": Z3Backend,
     "pysmt": PysmtBackend,
     "yices": YicesBackend,  # the optional extra 'yices'
 }
 
 
-def make_backend(name: str, preprocess: bool = False) -> Backend:
-    """A back end by name; ``preprocess`` asks for z3's simplifying pre-solver tactics."""
+def make_backend(name: str, preprocess: bool | Sequence[str] = False) -> Backend:
+    """A back end by name; ``preprocess`` asks for z3's simplifying pre-solver tactics
+    (True: the usual ones; or the tactics by name)."""
     if name not in BACKENDS:
         raise InputError("unknown backend", expected=" or ".join(BACKENDS), found=name)
     return BACKENDS[name](preprocess)

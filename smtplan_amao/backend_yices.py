@@ -54,7 +54,7 @@ class YicesBackend(Z3Backend):
     name = "yices"
     can_reseed = False  # no restarts: the default restarts only nonlinear formulas
 
-    def __init__(self, preprocess: bool = False) -> None:
+    def __init__(self, preprocess: Any = False) -> None:
         super().__init__(preprocess=False)  # Yices simplifies on its own
         self.binary = find_binary()
         self.proc: subprocess.Popen[str] | None = None

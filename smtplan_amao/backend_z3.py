@@ -49,8 +49,10 @@ class Z3Backend:
 
     can_reseed = True
 
-    def __init__(self, preprocess: bool = False) -> None:
-        self.preprocess = preprocess
+    def __init__(self, preprocess: bool | Sequence[str] = False) -> None:
+        """``preprocess``: True for the tactics ``PREPROCESS``, or the tactics by name."""
+        self.tactics = PREPROCESS if preprocess is True else tuple(preprocess or ())
+        self.preprocess = bool(self.tactics)
         self.seed = 0
         self.ctx = new_context()
         self.solver = self._new_solver()
@@ -66,7 +68,7 @@ class Z3Backend:
         It re-runs the tactic at every check, so it is not incremental inside z3."""
         if self.preprocess:
             smt = z3.With("smt", random_seed=self.seed, ctx=self.ctx) if self.seed else "smt"
-            return z3.Then(*PREPROCESS, smt, ctx=self.ctx).solver()
+            return z3.Then(*self.tactics, smt, ctx=self.ctx).solver()
         solver = z3.Solver(ctx=self.ctx)
         if self.seed:
             solver.set("random_seed", self.seed)

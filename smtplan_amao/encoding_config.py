@@ -34,6 +34,7 @@ class EncodingConfig:
     cone_of_influence: bool = True  # drop fluents and operators that cannot reach the goal
     slot_symmetry: bool = True  # slot k+1 used only if slot k is used
     solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
+    eliminate_unconstrained: bool = False  # ... and then z3's elim-uncnstr
     max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
     trim_plan: bool = True  # post-pass: drop the steps the validator shows unneeded
     restarts: str = "nonlinear"  # "off", "nonlinear" (motion not linear in time), "always"
@@ -52,6 +53,15 @@ class EncodingConfig:
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
     wait_points: int = 64  # happening 0 may start at one of this many happenings of the empty plan
     random_seed: int = 0  # z3's random seed (restarts count up from it); pysmt ignores it
+
+    @property
+    def tactics(self) -> tuple[str, ...]:
+        """z3's preprocessing tactics before ``smt`` (none without ``solver_preprocess``)."""
+        if not self.solver_preprocess:
+            return ()
+        from .backend_z3 import PREPROCESS
+
+        return PREPROCESS + (("elim-uncnstr",) if self.eliminate_unconstrained else ())
 
     @property
     def separation(self) -> Fraction:

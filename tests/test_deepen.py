@@ -22,7 +22,7 @@ PROBLEMS = [("tank", "tank"), ("angle", "angle"), ("fall", "fall"), ("cascade", 
 
 def verdicts(domain: str, problem: str, backend: str, config: EncodingConfig) -> list[str]:
     task = load_task(FIX / f"{domain}-domain.pddl", FIX / f"{problem}-problem.pddl")
-    enc = HappeningEncoder(task, config, make_backend(backend))
+    enc = HappeningEncoder(task, config, make_backend(backend, config.tactics))
     return [r.result for r in deepen(enc, range(0, 4), None).records]
 
 
@@ -32,6 +32,8 @@ def test_backends_and_incrementality_agree(domain: str, problem: str) -> None:
     assert base[-1] == "sat"
     assert verdicts(domain, problem, "pysmt", EncodingConfig()) == base
     assert verdicts(domain, problem, "yices", EncodingConfig()) == base
+    tactics = EncodingConfig(eliminate_unconstrained=True)
+    assert verdicts(domain, problem, "z3", tactics) == base
     assert verdicts(domain, problem, "z3", EncodingConfig(incremental=False)) == base
 
 
@@ -80,6 +82,13 @@ def test_restarts_give_the_same_verdicts() -> None:
 def test_pysmt_ignores_restarts() -> None:
     config = EncodingConfig(restarts="always", restart_base_s=0.001)
     assert verdicts("tank", "tank", "pysmt", config) == verdicts("tank", "tank", "z3", config)
+
+
+def test_the_tactics_follow_the_switches() -> None:
+    assert EncodingConfig().tactics == ("simplify", "propagate-values", "solve-eqs")
+    assert EncodingConfig(eliminate_unconstrained=True).tactics[-1] == "elim-uncnstr"
+    assert EncodingConfig(solver_preprocess=False, eliminate_unconstrained=True).tactics == ()
+    assert make_backend("z3", ("simplify",)).tactics == ("simplify",)
 
 
 def test_a_timed_out_check_restarts_with_a_new_seed() -> None:
