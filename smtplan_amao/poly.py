@@ -54,12 +54,15 @@ def _invert(value: Any) -> Any:
 class Poly:
     """A polynomial ``sum(coefficient * monomial)`` kept in canonical form."""
 
-    __slots__ = ("terms", "_hash", "_variables")
+    __slots__ = ("terms", "_key", "_hash", "_variables")
 
     def __init__(self, terms: Mapping[Monomial, Fraction] | None = None) -> None:
         clean = {m: Fraction(c) for m, c in (terms or {}).items() if c != 0}
         self.terms: dict[Monomial, Fraction] = dict(sorted(clean.items()))
-        self._hash = hash(tuple(self.terms.items()))
+        # compared as strings and ints (C speed): equal polynomials are built apart all
+        # the time (one per ground precondition) and meet in the memo tables
+        self._key = tuple((m, c.numerator, c.denominator) for m, c in self.terms.items())
+        self._hash = hash(self._key)
         self._variables: frozenset[str] | None = None
 
     # -- construction -------------------------------------------------------
@@ -122,9 +125,13 @@ class Poly:
 
     # -- inspection ---------------------------------------------------------
     def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
         if isinstance(other, (int, Fraction)):
             other = Poly.const(other)
-        return isinstance(other, Poly) and self.terms == other.terms
+        if not isinstance(other, Poly):
+            return False
+        return self._hash == other._hash and self._key == other._key
 
     def __hash__(self) -> int:
         return self._hash
