@@ -110,22 +110,27 @@ class _Watched:
 
 def _watch(pid: int, limits: Limits, start: float) -> tuple[int, resource.struct_rusage, _Watched]:
     watched, pause = _Watched(), 0.01
-    while True:
-        done, status, usage = os.wait4(pid, os.WNOHANG)
-        if done:
-            return status, usage, watched
-        rss = tree_rss_mb(pid)
-        watched.peak_mb = max(watched.peak_mb, rss)
-        if rss > limits.memory_mb:
-            watched.memory_killed = True
-        elif time.monotonic() - start > limits.wall():
-            watched.wall_killed = True
-        if watched.memory_killed or watched.wall_killed:
-            _kill_group(pid)
-            _, status, usage = os.wait4(pid, 0)
-            return status, usage, watched
-        time.sleep(pause)
-        pause = min(0.2, pause * 1.5)
+    try:
+        while True:
+            done, status, usage = os.wait4(pid, os.WNOHANG)
+            if done:
+                return status, usage, watched
+            rss = tree_rss_mb(pid)
+            watched.peak_mb = max(watched.peak_mb, rss)
+            if rss > limits.memory_mb:
+                watched.memory_killed = True
+            elif time.monotonic() - start > limits.wall():
+                watched.wall_killed = True
+            if watched.memory_killed or watched.wall_killed:
+                _kill_group(pid)
+                _, status, usage = os.wait4(pid, 0)
+                return status, usage, watched
+            time.sleep(pause)
+            pause = min(0.2, pause * 1.5)
+    except BaseException:  # the study is interrupted (Ctrl-C, SIGTERM): the planner too
+        _kill_group(pid)
+        os.wait4(pid, 0)
+        raise
 
 
 def tree_rss_mb(pid: int) -> float:

@@ -26,6 +26,8 @@ import json
 import os
 import platform
 import re
+import signal
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -211,10 +213,32 @@ def run_task(
     return record | {"host": platform.node(), "finished": _now()}
 
 
+def stop_on_sigterm() -> Any:
+    """SIGTERM ends a study as Ctrl-C does: the runs in progress kill their planners,
+    the workers stop, the runs finished are kept (the same command resumes). Returns
+    the handler it replaced (None outside the main thread, where it does nothing)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _interrupt)
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def run_study(
     study: Study, jobs: int = 1, scheduler: str | None = None, progress: Progress | None = None
 ) -> int:
     """Run every pending run; return how many were run now."""
+    previous = stop_on_sigterm()
+    try:
+        return _run_study(study, jobs, scheduler, progress)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run_study(study: Study, jobs: int, scheduler: str | None, progress: Progress | None) -> int:
     study.results.parent.mkdir(parents=True, exist_ok=True)
     _repair_tail(study.results)
     todo = pending(study)
@@ -241,12 +265,17 @@ def _local(args: list[tuple], jobs: int) -> Iterable[dict[str, Any]]:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    pool = ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"))
+    context = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(jobs, mp_context=context, initializer=stop_on_sigterm)
     try:
         futures = [pool.submit(run_task, *a) for a in args]
         for future in as_completed(futures):
             yield future.result()
-    finally:  # interrupted: runs not started are dropped (the next command does them)
+    except BaseException:  # interrupted: the workers stop now (each kills its planner)
+        for worker in list(getattr(pool, "_processes", {}).values()):  # (no public API)
+            worker.terminate()
+        raise
+    finally:  # runs not started are dropped (the next command does them)
         pool.shutdown(wait=True, cancel_futures=True)
 
 

@@ -411,3 +411,59 @@ def test_a_portfolio_of_presets_is_a_planner_with_each_members_switches() -> Non
     assert (
         members["bounds-odd"]["bound_offset"] == 1 and members["bounds-even"]["bound_offset"] == 0
     )
+
+
+def _tree(pid: int) -> set[int]:
+    from smtplan_amao.bench_spawn import _children
+
+    found, todo = set(), [pid]
+    while todo:
+        p = todo.pop()
+        if p not in found:
+            found.add(p)
+            todo += _children(p)
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_terminated_study_leaves_no_planner_running(tmp_path: Path, jobs: int) -> None:
+    import signal
+    import subprocess
+    import time
+
+    root = Path(__file__).resolve().parent.parent
+    study = subprocess.Popen(
+        [sys.executable, "-m", "smtplan_amao.cli", "bench", str(root / "instances")]
+        + ["--planner", "smtplan:default", "--where", "links=12", "--where", "gravity=nog"]
+        + ["--where", "task=3", "--cpu-limit", "120", "--jobs", str(jobs), "--no-val"]
+        + ["--quiet", "--results", str(tmp_path / "runs.jsonl")],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:  # until a planner runs (12 links, task 3: long)
+        tree = _tree(study.pid)
+        planners = [p for p in tree if b"smtplan_amao.cli\x00plan" in _cmdline(p)]
+        if len(planners) >= jobs:
+            break
+        time.sleep(0.2)
+    assert planners, "no planner started"
+    study.send_signal(signal.SIGTERM)
+    study.wait(timeout=30)
+    time.sleep(1)
+    assert [p for p in tree if p != study.pid and _alive(p)] == []
+
+
+def _cmdline(pid: int) -> bytes:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return b""
