@@ -53,9 +53,14 @@ BACKENDS: dict[str, Callable[[Any], Backend]] = {
 }
 
 
-def make_backend(name: str, preprocess: bool | Sequence[str] = False) -> Backend:
+def make_backend(
+    name: str, preprocess: bool | Sequence[str] = False, options: Sequence[tuple[str, Any]] = ()
+) -> Backend:
     """A back end by name; ``preprocess`` asks for z3's simplifying pre-solver tactics
-    (True: the usual ones; or the tactics by name)."""
+    (True: the usual ones; or the tactics by name); ``options``: z3's solver parameters
+    (the other back ends have their own solvers and ignore them)."""
     if name not in BACKENDS:
         raise InputError("unknown backend", expected=" or ".join(BACKENDS), found=name)
+    if name == "z3":
+        return Z3Backend(preprocess, options)
     return BACKENDS[name](preprocess)

@@ -16,6 +16,8 @@ from typing import Any
 
 import z3
 
+from .errors import InputError
+
 Term = Any
 INTERRUPT_GRACE_S = 0.5  # after z3's own timeout, the interrupt of a check that missed it
 PREPROCESS = ("simplify", "propagate-values", "solve-eqs")
@@ -49,10 +51,14 @@ class Z3Backend:
 
     can_reseed = True
 
-    def __init__(self, preprocess: bool | Sequence[str] = False) -> None:
-        """``preprocess``: True for the tactics ``PREPROCESS``, or the tactics by name."""
+    def __init__(
+        self, preprocess: bool | Sequence[str] = False, options: Sequence[tuple[str, Any]] = ()
+    ) -> None:
+        """``preprocess``: True for the tactics ``PREPROCESS``, or the tactics by name;
+        ``options``: parameters of z3's ``smt`` solver (``arith.propagation_mode``...)."""
         self.tactics = PREPROCESS if preprocess is True else tuple(preprocess or ())
         self.preprocess = bool(self.tactics)
+        self.options = dict(options)
         self.seed = 0
         self.ctx = new_context()
         self.solver = self._new_solver()
@@ -66,13 +72,22 @@ class Z3Backend:
         """With ``preprocess``, a solver that first simplifies, propagates values and
         eliminates the defined variables (``v = expr``, of which the encoding has many).
         It re-runs the tactic at every check, so it is not incremental inside z3."""
-        if self.preprocess:
-            smt = z3.With("smt", random_seed=self.seed, ctx=self.ctx) if self.seed else "smt"
-            return z3.Then(*self.tactics, smt, ctx=self.ctx).solver()
-        solver = z3.Solver(ctx=self.ctx)
-        if self.seed:
-            solver.set("random_seed", self.seed)
-        return solver
+        params = {**self.options, **({"random_seed": self.seed} if self.seed else {})}
+        try:
+            if self.preprocess:
+                smt = z3.With("smt", ctx=self.ctx, **params) if params else "smt"
+                return z3.Then(*self.tactics, smt, ctx=self.ctx).solver()
+            solver = z3.Solver(ctx=self.ctx)
+            for name, value in params.items():
+                solver.set(name, value)
+            return solver
+        except z3.Z3Exception as exc:  # a preset's z3_options or tactics z3 does not know
+            first = str(exc).split("\\n")[0].lstrip("b'\"")
+            raise InputError(
+                "z3 refused the encoding's solver settings",
+                expected="z3 smt parameters and tactics",
+                found=first,
+            ) from None
 
     # -- terms ----------------------------------------------------------------
     def real(self, name: str) -> Term:

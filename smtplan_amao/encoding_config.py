@@ -35,6 +35,7 @@ class EncodingConfig:
     slot_symmetry: bool = True  # slot k+1 used only if slot k is used
     solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
     eliminate_unconstrained: bool = False  # ... and then z3's elim-uncnstr
+    z3_options: tuple[tuple[str, Any], ...] = ()  # z3's smt parameters (a TOML table)
     max_taylor_degree: int = 6  # deepest chain of flows integrated in closed form
     trim_plan: bool = True  # post-pass: drop the steps the validator shows unneeded
     restarts: str = "nonlinear"  # "off", "nonlinear" (motion not linear in time), "always"
@@ -131,6 +132,8 @@ def load_preset(path: Path) -> EncodingConfig:
     if unknown:
         raise InputError(f"unknown keys in {path.name}", found=", ".join(unknown))
     data.setdefault("name", path.stem)
+    if isinstance(data.get("z3_options"), dict):  # frozen and hashable: (name, value) pairs
+        data["z3_options"] = tuple(sorted(data["z3_options"].items()))
     return EncodingConfig(**data)
 
 

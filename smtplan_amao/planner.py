@@ -184,7 +184,7 @@ def _encoder(
     also: frozenset[str],
     waits: list | None = None,
 ) -> HappeningEncoder:
-    backend = make_backend(search.backend, config.tactics)
+    backend = make_backend(search.backend, config.tactics, config.z3_options)
     if config.random_seed and backend.can_reseed:  # before any assertion: a fresh solver
         backend.reseed(config.random_seed)
     return HappeningEncoder(task, config, backend, also, waits)

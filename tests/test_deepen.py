@@ -61,6 +61,18 @@ def test_unknown_preset_key_is_an_input_error(tmp_path: Path) -> None:
         load_preset(path)
 
 
+def test_z3_options_come_from_a_toml_table_and_unknown_ones_are_refused(tmp_path: Path) -> None:
+    path = tmp_path / "opts.toml"
+    path.write_text('[z3_options]\n"arith.propagation_mode" = 2\nrelevancy = 0\n')
+    config = load_preset(path)
+    assert config.z3_options == (("arith.propagation_mode", 2), ("relevancy", 0))
+    task = load_task(FIX / "tank-domain.pddl", FIX / "tank-problem.pddl")
+    assert plan_task(task, config, bounds=range(0, 4)).status == "plan"
+    path.write_text('[z3_options]\n"arith.no_such_switch" = 2\n')
+    with pytest.raises(InputError, match="no_such_switch"):
+        plan_task(task, load_preset(path), bounds=range(0, 4))
+
+
 def test_empty_deepening_range_is_no_plan() -> None:
     task = load_task(FIX / "angle-domain.pddl", FIX / "angle-problem.pddl")
     out = plan_task(task, NO_WRAP, bounds=range(0, 2))  # its wrap needs a happening
