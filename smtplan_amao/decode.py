@@ -22,6 +22,7 @@ from .encode_terms import smt_name
 from .errors import InternalError, UnsupportedFeature
 from .plan import Plan, PlanStep
 from .validate import ValidationReport, validate
+from .validate_prefix import prefix_checkpoint
 
 DENOMINATORS = (1000, 10**6, 10**9, 10**12)
 GRID_TIMEOUT = 60.0
@@ -206,7 +207,7 @@ def decode(
     plan, exact = read_plan(enc, n)
     if not exact:
         # first the validator on nearby rational times (cheap), then the solver again
-        rounded = _rounded(task, plan, enc.config.separation)
+        rounded = _rounded(task, plan, enc.config.separation, enc.empty)
         if rounded is not None:
             return rounded
         rational = rationalise(enc, n, deadline=deadline)
@@ -216,7 +217,7 @@ def decode(
         if rational is None:
             raise NoRationalSchedule("no rational schedule near the solver's irrational model")
         plan, _ = rational
-    report = validate(task, plan)
+    report = _validate(task, plan, enc.empty)
     if report.failure is not None and report.failure.kind == "undefined":
         # the encoding gives a fluent without an initial value an arbitrary one; a model
         # that reads it before an effect assigns it is no plan (strict PDDL semantics)
@@ -229,7 +230,14 @@ def decode(
         raise RejectedModel(
             "the planner produced a plan the validator rejects:\n" + report.describe()
         )
-    return tidy_times(task, plan, report, enc.config.separation) if tidy else (plan, report)
+    if not tidy:
+        return plan, report
+    return tidy_times(task, plan, report, enc.config.separation, enc.empty)
+
+
+def _validate(task: ir.Task, plan: Plan, empty: ValidationReport | None) -> ValidationReport:
+    """``validate``, starting at the plan's first steps on the empty plan's run."""
+    return validate(task, plan, resume=prefix_checkpoint(task, empty, plan))
 
 
 def _decimal(t: Fraction, places: int = 12) -> bool:
@@ -237,7 +245,11 @@ def _decimal(t: Fraction, places: int = 12) -> bool:
 
 
 def tidy_times(
-    task: ir.Task, plan: Plan, report: ValidationReport, gap: Fraction = Fraction(0)
+    task: ir.Task,
+    plan: Plan,
+    report: ValidationReport,
+    gap: Fraction = Fraction(0),
+    empty: ValidationReport | None = None,
 ) -> tuple[Plan, ValidationReport]:
     """Short decimal times in place of a model's long ones (nonlinear solving picks
     dyadic sample points such as 10.900000000000002131628...), when the validator
@@ -246,10 +258,12 @@ def tidy_times(
     times = [s.time for s in plan.steps] + [plan.end()]
     if all(_decimal(t) for t in times):
         return plan, report
-    return _rounded(task, plan, gap) or (plan, report)
+    return _rounded(task, plan, gap, empty) or (plan, report)
 
 
-def _rounded(task: ir.Task, plan: Plan, gap: Fraction) -> tuple[Plan, ValidationReport] | None:
+def _rounded(
+    task: ir.Task, plan: Plan, gap: Fraction, empty: ValidationReport | None = None
+) -> tuple[Plan, ValidationReport] | None:
     """The first rounding of the plan's times (1/1000, 1/10^6, 1/10^9; nearest, up, down)
     that the validator accepts, its steps ``gap`` apart; None if none does."""
     for den in DENOMINATORS[:3]:
@@ -261,7 +275,7 @@ def _rounded(task: ir.Task, plan: Plan, gap: Fraction) -> tuple[Plan, Validation
             candidate = Plan(steps=steps, end_time=max([end, *(s.time for s in steps)]))
             if not candidate.separated(gap):
                 continue
-            verdict = validate(task, candidate)
+            verdict = _validate(task, candidate, empty)
             if verdict.valid:
                 return candidate, verdict
     return None

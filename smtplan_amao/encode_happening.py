@@ -26,11 +26,12 @@ from .encode_effects import apply_guarded
 from .encode_flows import act_symbol, check_polynomial, polynomial_part, vector_field
 from .encode_order import HappeningVars, order_after, separate
 from .encode_terms import Conditions, Motion, SymState, smt_name
-from .encode_wait import waiting_points, waiting_start
+from .encode_wait import empty_run, waiting_points, waiting_start
 from .encode_zero import ZeroCrossing
 from .encoding_config import EncodingConfig
 from .evaluate import State, compares_in
 from .simplify import conjuncts
+from .trace import ValidationReport
 
 Term = Any
 
@@ -43,6 +44,7 @@ class HappeningEncoder:
         backend: Backend,
         also: frozenset[str] = frozenset(),
         waits: list[tuple[Fraction, State]] | None = None,
+        empty: ValidationReport | None = None,
     ) -> None:
         self.original = task  # ``also``: fluents to keep beyond the goal's cone (a metric)
         self.task = cone_of_influence(task, also) if config.cone_of_influence else task
@@ -60,7 +62,10 @@ class HappeningEncoder:
         # the empty plan's happenings, where happening 0 may start (``wait_points``); an
         # encoder built again for the same task is given those of the first one
         began = time.perf_counter()
-        self.waits = waiting_points(task, config.wait_points) if waits is None else waits
+        if waits is None:  # the empty plan's run also starts the plans' validations
+            empty = empty_run(task, config.wait_points)
+            waits = waiting_points(task, config.wait_points, empty)
+        self.waits, self.empty = waits, empty
         self.wait_s = time.perf_counter() - began
         self.constraints: list[Term] = []
         self.readers = self._readers()

@@ -32,7 +32,7 @@ from .encode_terms import SymState, smt_name
 from .evaluate import State
 from .plan import Plan
 from .roots import compare, to_float
-from .validate import simulate
+from .validate import ValidationReport, simulate
 
 Term = Any
 HORIZON = Fraction(10**9)  # far beyond any AMAO plan; no happening is simulated after it
@@ -40,15 +40,26 @@ GRID = Fraction(1, 1000)  # an irrational instant of rest is offered rounded up 
 BUDGET_S = 5.0  # the simulation stops at its first happening after this (slow exact roots)
 
 
-def waiting_points(task: ir.Task, limit: int) -> list[tuple[Fraction, State]]:
-    """The first ``limit`` happenings of the empty plan after time 0 (time, state after
-    their events), before any failure, with rational values only. A point at rest (no
-    process active) at an irrational instant is offered at the next multiple of
-    :data:`GRID` (its state holds until an action); one in motion is left out."""
+def empty_run(task: ir.Task, limit: int) -> ValidationReport | None:
+    """The empty plan simulated to its first ``limit`` happenings after time 0 (within
+    :data:`BUDGET_S`); None without waiting points or processes."""
     if limit <= 0 or not task.processes:
-        return []
+        return None
     budget = time.monotonic() + BUDGET_S
-    report = simulate(task, Plan(end_time=HORIZON), max_happenings=limit + 1, deadline=budget)
+    return simulate(task, Plan(end_time=HORIZON), max_happenings=limit + 1, deadline=budget)
+
+
+def waiting_points(
+    task: ir.Task, limit: int, report: ValidationReport | None = None
+) -> list[tuple[Fraction, State]]:
+    """The first ``limit`` happenings of the empty plan after time 0 (time, state after
+    their events), before any failure, with rational values only; ``report`` is the
+    empty plan's run if already simulated. A point at rest (no process active) at an
+    irrational instant is offered at the next multiple of :data:`GRID` (its state holds
+    until an action); one in motion is left out."""
+    report = empty_run(task, limit) if report is None else report
+    if report is None or limit <= 0:
+        return []
     failure = report.failure
     # a failure's happening is not a point; the budget stops after a complete one
     stop = failure.time if failure is not None and failure.kind != "budget" else HORIZON

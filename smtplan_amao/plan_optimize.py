@@ -76,7 +76,7 @@ def _tidy_if_long(
     times = [s.time for s in plan.steps] + [plan.end()]
     if all(_short(t) for t in times):
         return plan, report
-    return tidy_times(task, plan, report, enc.config.separation)
+    return tidy_times(task, plan, report, enc.config.separation, enc.empty)
 
 
 def _short(time: Fraction) -> bool:

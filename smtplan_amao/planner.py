@@ -158,7 +158,7 @@ def _plan_task(
             # the validator met what the cheaper formula leaves out: the exact one,
             # from the first bound again (the two formulas differ, not only add)
             exact = replace(config, settle_rounds=1)  # the same task: the same waiting points
-            enc = _encoder(task, exact, search, also, enc.waits)
+            enc = _encoder(task, exact, search, also, enc.waits, enc.empty)
             todo, out.resettled, out.rejected = search.bounds, len(out.rejected), []
     plan, report = decoded
     out.status, out.bound, out.plan, out.report = "plan", n, plan, report
@@ -183,11 +183,12 @@ def _encoder(
     search: Search,
     also: frozenset[str],
     waits: list | None = None,
+    empty: ValidationReport | None = None,
 ) -> HappeningEncoder:
     backend = make_backend(search.backend, config.tactics, config.z3_options)
     if config.random_seed and backend.can_reseed:  # before any assertion: a fresh solver
         backend.reseed(config.random_seed)
-    return HappeningEncoder(task, config, backend, also, waits)
+    return HappeningEncoder(task, config, backend, also, waits, empty)
 
 
 def _settles_lazily(enc: HappeningEncoder) -> bool:

@@ -126,6 +126,7 @@ class _Run:
         """Continue from ``point``: its open happening, copied (the run adds to it)."""
         self.time, self.state, self.dyn = point.instant, point.state, point.dynamics
         self.trace = [*point.trace[:-1], _snapshot(point.trace[-1])]
+        self.checkpoints.append(point)  # this run's own too (the plan is the same there)
         return self.trace[-1]
 
     def fail(self, kind: str, message: str, condition: str | None = None) -> _Stop:

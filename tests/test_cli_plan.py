@@ -144,12 +144,12 @@ def test_rejected_plan_is_an_internal_error(
 ) -> None:
     real = decode_module.validate
 
-    def strict(task, plan):  # the goal made unreachable: the real validator says invalid
+    def strict(task, plan, resume=None):  # the goal made unreachable: the validator says no
         from dataclasses import replace
 
         from smtplan_amao import ir
 
-        return real(replace(task, goal=ir.FALSE), plan)
+        return real(replace(task, goal=ir.FALSE), plan, resume=resume)
 
     monkeypatch.setattr(decode_module, "validate", strict)
     code, out, err = run(TANK, capsys)

@@ -124,7 +124,7 @@ def test_dyadic_times_below_a_trillionth_are_tidied_too_and_thirds_kept() -> Non
     )
     report = validate(task, ugly)
     assert report.valid, report.describe()
-    enc = SimpleNamespace(config=EncodingConfig())
+    enc = SimpleNamespace(config=EncodingConfig(), empty=None)
     tidy, tidy_report = _tidy_if_long(task, ugly, report, enc)
     assert tidy_report.valid and all((s.time * 10**9).denominator == 1 for s in tidy.steps)
     third = Plan(steps=[], end_time=Fraction(10, 3))  # an exact rational optimum stays

@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
 
+from smtplan_amao.encode_wait import empty_run
 from smtplan_amao.pipeline import load_task
-from smtplan_amao.plan import Plan, read_plan
+from smtplan_amao.plan import Plan, PlanStep, read_plan
 from smtplan_amao.plan_trim import _checkpoint
 from smtplan_amao.validate import validate
+from smtplan_amao.validate_prefix import prefix_checkpoint
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = [  # gravity settles for minutes before the first action: many happenings before it
@@ -49,3 +52,29 @@ def test_the_first_checkpoint_is_after_the_settling() -> None:
     assert len(first.trace) > 2  # the links came to rest one by one before it
     with pytest.raises(ValueError):  # a plan without a step at the checkpoint's instant
         validate(task, Plan(steps=report.plan.steps[1:], end_time=report.plan.end()), resume=first)
+
+
+MCUA = ("domains/mcua-modified.pddl", "modified/mcua-0.5/n03-t1", "mcua-0.5/n03-t1")
+PREFIX_CASES = [*CASES[:2], MCUA]  # (NoG acts at 0); MCUA: rest at irrational instants
+
+
+@pytest.mark.parametrize(("domain", "problem", "witness"), PREFIX_CASES)
+def test_the_empty_plans_run_starts_a_plan_as_from_the_start(domain, problem, witness):
+    task = load_task(ROOT / domain, ROOT / f"instances/problems/{problem}.pddl")
+    plan = read_plan(ROOT / f"instances/witnesses/{witness}.plan")
+    point = prefix_checkpoint(task, empty_run(task, 64), plan)
+    assert point is not None and point.instant == plan.steps[0].time
+    resumed = validate(task, plan, resume=point)
+    assert _summary(resumed) == _summary(validate(task, plan))
+    assert point in resumed.checkpoints  # for the trimming pass
+
+
+def test_no_prefix_when_the_empty_run_stops_before_the_first_step() -> None:
+    task = load_task(
+        ROOT / "domains/mcu-modified.pddl", ROOT / "instances/problems/modified/mcu-1/n04-t2.pddl"
+    )
+    plan = read_plan(ROOT / "instances/witnesses/mcu-1/n04-t2.plan")
+    assert prefix_checkpoint(task, empty_run(task, 1), plan) is None  # 2 happenings only
+    assert prefix_checkpoint(task, None, plan) is None
+    at_zero = Plan(steps=[PlanStep(Fraction(0), plan.steps[0].action)], end_time=Fraction(1))
+    assert prefix_checkpoint(task, empty_run(task, 64), at_zero) is None
