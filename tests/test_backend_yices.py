@@ -90,3 +90,14 @@ def test_the_cli_prints_a_validated_plan_with_yices() -> None:
     )
     assert run.returncode == 0, run.stderr
     assert '"status": "plan"' in run.stdout.replace("'", '"')
+
+
+def test_a_solver_that_dies_by_itself_is_reported_with_its_words(tmp_path) -> None:
+    fake = tmp_path / "yices-smt2"  # stands for a Yices that runs out of memory
+    fake.write_text("#!/bin/sh\nhead -c 1 >/dev/null\necho 'Out of memory' >&2\nexit 16\n")
+    fake.chmod(0o755)
+    b = YicesBackend()
+    b.binary = str(fake)
+    b.constrain(b.cmp(">", b.real("x"), b.num(0)))
+    assert b.check([], 10.0) == "unknown"
+    assert "memory" in b.reason and "16" in b.reason
