@@ -83,7 +83,13 @@ def trim_plan(
                     verdict = validate(task, shorter, resume=resume)
             except Expired:
                 return plan, report
-            if verdict.valid:
+            if verdict.valid:  # its run starts at ``resume``: the checkpoints before it hold
+                earlier = [
+                    p
+                    for p in report.checkpoints
+                    if resume and compare(p.instant, resume.instant) < 0
+                ]
+                verdict.checkpoints[:0] = earlier
                 plan, report, changed = shorter, verdict, True
                 break
     return plan, report

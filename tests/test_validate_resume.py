@@ -78,3 +78,28 @@ def test_no_prefix_when_the_empty_run_stops_before_the_first_step() -> None:
     assert prefix_checkpoint(task, None, plan) is None
     at_zero = Plan(steps=[PlanStep(Fraction(0), plan.steps[0].action)], end_time=Fraction(1))
     assert prefix_checkpoint(task, empty_run(task, 64), at_zero) is None
+
+
+def test_trimming_keeps_the_checkpoints_before_a_removal(monkeypatch) -> None:
+    from smtplan_amao import plan_trim
+
+    task = load_task(
+        ROOT / "domains/mcu-modified.pddl", ROOT / "instances/problems/modified/mcu-1/n04-t2.pddl"
+    )
+    plan = read_plan(ROOT / "instances/witnesses/mcu-1/n04-t2.plan")
+    last, first = plan.steps[-1], plan.steps[0].time  # one step at the first instant
+    padded = Plan(steps=[*plan.steps, PlanStep(last.time, "(start-increase l2 l1 h)")])
+    padded.end_time = plan.end()
+    calls = []
+
+    def recording(task, shorter, resume=None):
+        calls.append((shorter, resume))
+        return validate(task, shorter, resume=resume)
+
+    monkeypatch.setattr(plan_trim, "validate", recording)
+    trimmed, trimmed_report = plan_trim.trim_plan(task, padded, validate(task, padded))
+    assert len(trimmed.steps) < len(padded.steps) and trimmed_report.valid
+    assert len(calls) > 4
+    for shorter, resume in calls:  # from the start only when the first step is dropped
+        assert resume is not None or all(s.time != first for s in shorter.steps)
+    assert _summary(trimmed_report) == _summary(validate(task, trimmed))
