@@ -23,8 +23,9 @@ Term = Any
 class PysmtBackend:
     name = "pysmt"
 
-    def __init__(self, preprocess: Any = False, solver_name: str = "z3") -> None:
-        self.preprocess = preprocess  # pysmt hands the formula to the solver as it is
+    def __init__(self, preprocess: Any = False, options: Any = (), solver_name: str = "z3") -> None:
+        # pysmt hands the formula to the solver as it is: no z3 tactics, no z3 parameters
+        self.preprocess = preprocess
         self.env = Environment()
         self.mgr = self.env.formula_manager
         self.solver_name = solver_name

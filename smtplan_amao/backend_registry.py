@@ -46,7 +46,9 @@ class Backend(Protocol):
     def size(self) -> tuple[int, int]: ...
 
 
-BACKENDS: dict[str, Callable[[Any], Backend]] = {
+# each takes (preprocess, options): z3's tactics and solver parameters, which the other
+# back ends, with solvers of their own, accept and ignore
+BACKENDS: dict[str, Callable[[Any, Sequence[tuple[str, Any]]], Backend]] = {
     "z3": Z3Backend,
     "pysmt": PysmtBackend,
     "yices": YicesBackend,  # the optional extra 'yices'
@@ -61,6 +63,4 @@ def make_backend(
     (the other back ends have their own solvers and ignore them)."""
     if name not in BACKENDS:
         raise InputError("unknown backend", expected=" or ".join(BACKENDS), found=name)
-    if name == "z3":
-        return Z3Backend(preprocess, options)
-    return BACKENDS[name](preprocess)
+    return BACKENDS[name](preprocess, options)

@@ -69,8 +69,8 @@ class YicesBackend(Z3Backend):
     name = "yices"
     can_reseed = False  # no restarts: the default restarts only nonlinear formulas
 
-    def __init__(self, preprocess: Any = False) -> None:
-        super().__init__(preprocess=False)  # Yices simplifies on its own
+    def __init__(self, preprocess: Any = False, options: Any = ()) -> None:
+        super().__init__(preprocess=False)  # Yices simplifies on its own (z3's settings unused)
         self.binary = find_binary()
         self.proc: subprocess.Popen[str] | None = None
         self.logic = ""
