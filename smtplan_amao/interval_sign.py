@@ -12,6 +12,7 @@ the caller goes on to the exact test. No float tolerance is involved.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 from mpmath import iv
@@ -41,6 +42,7 @@ class _NoEnclosure(Exception):
     """A node this evaluator does not enclose (left to the exact test)."""
 
 
+@lru_cache(maxsize=1 << 16)  # a state's numbers share their radicals: enclosed once
 def _enclose(x: Any, bits: int) -> Any:
     if x.is_Rational:
         return iv.mpf(int(x.p)) / iv.mpf(int(x.q))
