@@ -31,6 +31,7 @@ import z3
 
 from .backend_z3 import Z3Backend
 from .errors import InputError, SmtplanError
+from .sexp import SAtom, SExpr, parse_sexprs
 
 Term = Any
 BINARY = "yices-smt2"
@@ -127,10 +128,9 @@ class YicesBackend(Z3Backend):
         """The value of ``term`` in the last model (Fraction, or float if irrational)."""
         self._write(f"(get-value ({term.sexpr()}))\n")
         text = self._read_sexpr()
-        pair = _parse(text)
         try:
-            return _number(pair[0][1])
-        except (IndexError, TypeError, ValueError, ZeroDivisionError) as exc:
+            return answer_value(text)
+        except (InputError, IndexError, AttributeError, ValueError, ZeroDivisionError) as exc:
             raise YicesFailed(f"yices gave a value we cannot read: {text.strip()}") from exc
 
     # -- the process --------------------------------------------------------------
@@ -257,30 +257,23 @@ def _is_number(term: Term) -> bool:
     )
 
 
-def _parse(text: str) -> Any:
-    """An S-expression as nested lists of atoms (strings)."""
-    tokens = text.replace("(", " ( ").replace(")", " ) ").split()
-    stack: list[list[Any]] = [[]]
-    for token in tokens:
-        if token == "(":
-            stack.append([])
-        elif token == ")":
-            done = stack.pop()
-            stack[-1].append(done)
-        else:
-            stack[-1].append(token)
-    return stack[0][0]
+def answer_value(text: str) -> Fraction | bool:
+    """The value in a ``get-value`` answer ``((term value))`` (read with our own
+    S-expression reader; the value is the pair's last item, whatever the term's text)."""
+    (answer,) = parse_sexprs(text, "yices-smt2 answer", fold_case=False)
+    return _number(answer.items[0].items[-1])
 
 
-def _number(value: Any) -> Fraction | bool:
+def _number(value: SExpr) -> Fraction | bool:
     """``true``/``false``, ``5``, ``2.5``, ``(/ 10 3)``, ``(- x)``."""
-    if value in ("true", "false"):
-        return value == "true"
-    if isinstance(value, str):
-        return Fraction(value)
-    head, *args = value
-    if head == "-" and len(args) == 1:
+    if isinstance(value, SAtom):
+        if value.raw in ("true", "false"):
+            return value.raw == "true"
+        return Fraction(value.raw)
+    head, *args = value.items
+    op = head.raw if isinstance(head, SAtom) else ""
+    if op == "-" and len(args) == 1:
         return -_number(args[0])
-    if head == "/" and len(args) == 2:
+    if op == "/" and len(args) == 2:
         return _number(args[0]) / _number(args[1])
-    raise ValueError(f"not a number: {value}")
+    raise ValueError(f"not a number: {value.describe()}")

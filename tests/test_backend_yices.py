@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from smtplan_amao import backend_yices
-from smtplan_amao.backend_yices import YicesBackend, YicesFailed, _number, _parse
+from smtplan_amao.backend_yices import YicesBackend, YicesFailed, answer_value
 from smtplan_amao.errors import InputError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -57,12 +57,13 @@ def test_a_check_past_its_timeout_is_unknown_and_the_process_is_gone() -> None:
 
 
 def test_yices_answers_are_read_exactly() -> None:
-    assert _number(_parse("((x (/ 10 3)))")[0][1]) == Fraction(10, 3)
-    assert _number(_parse("((x (- (/ 1 4))))")[0][1]) == Fraction(-1, 4)
-    assert _number(_parse("((x 2.5))")[0][1]) == Fraction(5, 2)
-    assert _number(_parse("((p false))")[0][1]) is False
+    assert answer_value("((x (/ 10 3)))") == Fraction(10, 3)
+    assert answer_value("((x (- (/ 1 4))))") == Fraction(-1, 4)
+    assert answer_value("((x 2.5))") == Fraction(5, 2)
+    assert answer_value("((p false))") is False
+    assert answer_value("(((+ x 1) (/ 13 3)))") == Fraction(13, 3)
     with pytest.raises(ValueError):
-        _number(_parse("((x (root-obj (+ (^ x 2) (- 2)) 2)))")[0][1])
+        answer_value("((x (root-obj (+ (^ x 2) (- 2)) 2)))")
 
 
 def test_an_error_of_yices_is_reported() -> None:
