@@ -74,11 +74,14 @@ def event_enabled(event: ir.GroundEvent, state: State, dyn: Dynamics) -> bool:
 
 
 def enabled_events(
-    events: Sequence[ir.GroundEvent], state: State, dyn: Dynamics
+    events: Sequence[ir.GroundEvent],
+    state: State,
+    dyn: Dynamics,
+    signs: tuple[Callable[[ir.Compare], int], Callable[[ir.Compare], int] | None] | None = None,
 ) -> list[ir.GroundEvent]:
-    """The events enabled at ``state`` (one shared trajectory for all of them)."""
-    exact = exact_signs(state)
-    sign_of = right_signs(state, dyn.rates, exact) if dyn.rates else None
+    """The events enabled at ``state`` (one shared trajectory for all of them); ``signs``:
+    the exact and right-limit signs there, if the caller has them already."""
+    exact, sign_of = signs or _signs(state, dyn)
     return [
         e
         for e in events
@@ -87,12 +90,19 @@ def enabled_events(
     ]
 
 
+def _signs(
+    state: State, dyn: Dynamics
+) -> tuple[Callable[[ir.Compare], int], Callable[[ir.Compare], int] | None]:
+    exact = exact_signs(state)
+    return exact, right_signs(state, dyn.rates, exact) if dyn.rates else None
+
+
 def settle(task: ir.Task, state: State) -> Dynamics | None:
     """The fixpoint of process activity at ``state``; None if it does not settle."""
     exact = exact_signs(state)
     active = tuple(p.name for p in task.processes if holds_with(p.precondition, state, exact))
     for _ in range(MAX_SETTLE):
-        rates = _rates_of(task, active)
+        rates = rates_of(task, active)
         sign_of = right_signs(state, rates, exact)
         now = tuple(p.name for p in task.processes if holds_with(p.precondition, state, sign_of))
         if now == active:
@@ -101,7 +111,8 @@ def settle(task: ir.Task, state: State) -> Dynamics | None:
     return None
 
 
-def _rates_of(task: ir.Task, active: tuple[str, ...]) -> Rates:
+def rates_of(task: ir.Task, active: Sequence[str]) -> Rates:
+    """The summed rates of the processes named ``active``."""
     names = set(active)
     return active_rates(p for p in task.processes if p.name in names)
 
@@ -200,9 +211,10 @@ def _sort_distinct(found: list[tuple[Num, Poly]]) -> list[tuple[Num, set[Poly]]]
 
 def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
     events = [e for e in task.events if maybe(e.precondition, state) is None]
-    if enabled_events(events, state, dyn):
+    signs = _signs(state, dyn)  # one trajectory and one memo for events and processes
+    if enabled_events(events, state, dyn, signs):
         return True
-    sign_of = right_signs(state, dyn.rates)  # (a new state: its own memo)
+    sign_of = signs[1] or right_signs(state, dyn.rates, signs[0])  # (rates: always, here)
     active = set(dyn.active)
     procs = [p for p in task.processes if maybe(p.precondition, state) is None]
     return any((p.name in active) != holds_with(p.precondition, state, sign_of) for p in procs)
@@ -220,7 +232,5 @@ def state_at(task: ir.Task, happenings: Sequence[Any], time: Num) -> State:
     last = before[-1]
     if compare(last.time, time) == 0:
         return last.state
-    names = set(last.processes)
-    rates = active_rates(p for p in task.processes if p.name in names)
-    traj = trajectories(rates, last.state.values)
+    traj = trajectories(rates_of(task, last.processes), last.state.values)
     return last.state.with_values(advance(traj, last.state.values, normalize(time - last.time)))

@@ -11,10 +11,9 @@ simulates on as from the start.
 from __future__ import annotations
 
 from . import ir
-from .flows import active_rates
 from .plan import Plan
 from .roots import compare
-from .simstep import Dynamics
+from .simstep import Dynamics, rates_of
 from .trace import Checkpoint, ValidationReport
 from .validate import MAX_CASCADE, MAX_HAPPENINGS, _Run, _snapshot, _Stop
 
@@ -38,8 +37,7 @@ def prefix_checkpoint(
     last = before[-1]
     run = _Run(task, MAX_CASCADE, MAX_HAPPENINGS)
     run.time, run.state = last.time, last.state
-    names = set(last.processes)
-    run.dyn = Dynamics(last.processes, active_rates(p for p in task.processes if p.name in names))
+    run.dyn = Dynamics(last.processes, rates_of(task, last.processes))
     run.trace = [_snapshot(h) for h in before]
     try:  # nothing happens between the last of them and the first step: one flow
         run.move_to(first)
