@@ -44,9 +44,7 @@ def _stop_all() -> None:
     """Reap every solver still running at exit, so that its CPU time is counted (a
     benchmark measures the planner's children) and no process outlives the planner."""
     for backend in list(_LIVE):
-        backend._stop()
-        if backend.errors is not None:
-            backend.errors.unlink(missing_ok=True)
+        backend.close()
 
 
 class YicesFailed(SmtplanError):
@@ -242,11 +240,15 @@ class YicesBackend(Z3Backend):
                     raise YicesFailed(f"yices-smt2: {text.strip()}")
                 return text
 
+    def close(self) -> None:
+        """Stop the solver and remove its stderr file."""
+        self._stop()
+        if self.errors is not None:
+            self.errors.unlink(missing_ok=True)
+
     def __del__(self) -> None:
         try:
-            self._stop()
-            if self.errors is not None:
-                self.errors.unlink(missing_ok=True)
+            self.close()
         except Exception:  # interpreter shutdown: nothing left to clean
             pass
 
