@@ -24,6 +24,7 @@ from .encode_cascade import cascade, unique
 from .encode_cone import cond_vars, cone_of_influence, effect_writes, reads
 from .encode_effects import apply_guarded
 from .encode_flows import act_symbol, check_polynomial, polynomial_part, vector_field
+from .encode_merge import merge_processes
 from .encode_order import HappeningVars, order_after, separate
 from .encode_terms import Conditions, Motion, SymState, smt_name
 from .encode_wait import empty_run, waiting_points, waiting_start
@@ -50,6 +51,8 @@ class HappeningEncoder:
         self.task = cone_of_influence(task, also) if config.cone_of_influence else task
         self.config, self.b = config, backend
         self.conds = Conditions(backend, dict(task.static_values))
+        if config.merge_processes:
+            self.task = merge_processes(self.task)
         # processes whose flow has no polynomial closed form: forced inactive everywhere
         self.frozen: frozenset[str] = frozenset()
         if config.non_polynomial == "inactive":

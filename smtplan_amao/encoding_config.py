@@ -32,6 +32,7 @@ class EncodingConfig:
     zero_crossing: str = "guarded"  # "guarded": only when the condition's atoms hold; "all"
     incremental: bool = True  # one solver for all bounds (else a fresh one per bound)
     cone_of_influence: bool = True  # drop fluents and operators that cannot reach the goal
+    merge_processes: bool = True  # one activity per precondition (processes merged)
     slot_symmetry: bool = True  # slot k+1 used only if slot k is used
     solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
     eliminate_unconstrained: bool = False  # ... and then z3's elim-uncnstr

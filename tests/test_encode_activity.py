@@ -7,6 +7,8 @@ motion it induces", but the validator starts from the exact truth and leaves bot
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from smtplan_amao.decode import RejectedModel
@@ -28,6 +30,15 @@ def task_of(problem: str):
 def test_without_rounds_a_self_sustaining_activation_reaches_the_validator() -> None:
     with pytest.raises(RejectedModel, match="goal does not hold"):
         plan_task(task_of("idle"), EncodingConfig(activity_rounds=0), bounds=range(0, 4))
+
+
+def test_with_equal_preconditions_the_pair_is_one_process_that_cannot_carry_itself() -> None:
+    task = task_of("idle")
+    rise_b = next(p for p in task.processes if p.name == "(rise-b)")
+    same = tuple(replace(p, precondition=rise_b.precondition) for p in task.processes)
+    outcome = plan_task(replace(task, processes=same), EncodingConfig(), bounds=range(4))
+    assert outcome.status == "no-plan-in-bound"
+    assert outcome.rejected == []
 
 
 @pytest.mark.parametrize("rounds", [1, 2])
