@@ -69,12 +69,8 @@ def test_a_rotation_is_one_process_per_joint_plane_and_direction() -> None:
         ("mcua-modified", "modified/mcua-0.5/n03-t1"),
     ],
 )
-def test_merged_and_separate_find_plans_at_the_same_least_bound(
-    domain: str, problem: str
-) -> None:
-    task = load_task(
-        ROOT / f"domains/{domain}.pddl", ROOT / f"instances/problems/{problem}.pddl"
-    )
+def test_merged_and_separate_find_plans_at_the_same_least_bound(domain: str, problem: str) -> None:
+    task = load_task(ROOT / f"domains/{domain}.pddl", ROOT / f"instances/problems/{problem}.pddl")
     bounds = []
     for merge in (True, False):
         outcome = plan_task(task, EncodingConfig(merge_processes=merge), bounds=range(8))
