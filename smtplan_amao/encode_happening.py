@@ -51,13 +51,14 @@ class HappeningEncoder:
         self.task = cone_of_influence(task, also) if config.cone_of_influence else task
         self.config, self.b = config, backend
         self.conds = Conditions(backend, dict(task.static_values))
-        if config.merge_processes:
-            self.task = merge_processes(self.task)
         # processes whose flow has no polynomial closed form: forced inactive everywhere
         self.frozen: frozenset[str] = frozenset()
         if config.non_polynomial == "inactive":
             self.task, frozen = polynomial_part(self.task)
             self.frozen = frozenset(act_symbol(p) for p, _ in frozen)
+        if config.merge_processes:  # the frozen ones stay apart, under their own names
+            apart = frozenset(p.name for p in self.task.processes if act_symbol(p) in self.frozen)
+            self.task = merge_processes(self.task, apart)
         check_polynomial(self.task.processes)
         self.field = vector_field(self.task.processes)
         self.zero = ZeroCrossing(self, self.task, self.field, config)

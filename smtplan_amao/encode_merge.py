@@ -10,7 +10,9 @@ angle the rotation moves reads the same guarded term ``ite(act, rate * d, 0)`` (
 column of the solver's simplex, shared by all of them, instead of one per process).
 
 Only processes without Boolean effects are merged (effects of processes are applied by
-the cascades per process), and the plan is still validated on the task as written.
+the cascades per process), and not those kept inactive for a flow without a polynomial
+closed form (named in the answer as they are written). The plan is still validated on
+the task as written.
 """
 
 from __future__ import annotations
@@ -26,18 +28,19 @@ def precondition_key(cond: ir.Condition) -> frozenset[ir.Condition]:
     return frozenset(conjuncts(cond))
 
 
-def merge_processes(task: ir.Task) -> ir.Task:
-    """``task`` with the effect-free processes of equal preconditions merged; a merged
-    process keeps the name and the position of the first of its class."""
+def merge_processes(task: ir.Task, apart: frozenset[str] = frozenset()) -> ir.Task:
+    """``task`` with the effect-free processes of equal preconditions merged, except those
+    named in ``apart``; a merged process keeps the name and place of the first of its
+    class."""
     classes: dict[frozenset[ir.Condition], list[ir.GroundProcess]] = {}
     for proc in task.processes:
-        if not proc.effects:
+        if _mergeable(proc, apart):
             classes.setdefault(precondition_key(proc.precondition), []).append(proc)
     if all(len(members) == 1 for members in classes.values()):
         return task
     merged: list[ir.GroundProcess] = []
     for proc in task.processes:
-        if proc.effects:
+        if not _mergeable(proc, apart):
             merged.append(proc)
             continue
         members = classes[precondition_key(proc.precondition)]
@@ -45,3 +48,7 @@ def merge_processes(task: ir.Task) -> ir.Task:
             rates = tuple(r for member in members for r in member.rates)
             merged.append(replace(proc, rates=rates))
     return replace(task, processes=tuple(merged))
+
+
+def _mergeable(proc: ir.GroundProcess, apart: frozenset[str]) -> bool:
+    return not proc.effects and proc.name not in apart

@@ -8,6 +8,9 @@ from pathlib import Path
 import pytest
 
 from smtplan_amao import ir
+from smtplan_amao.backend_registry import make_backend
+from smtplan_amao.encode_flows import act_symbol
+from smtplan_amao.encode_happening import HappeningEncoder
 from smtplan_amao.encode_merge import merge_processes
 from smtplan_amao.encoding_config import EncodingConfig
 from smtplan_amao.pipeline import load_task
@@ -78,3 +81,15 @@ def test_merged_and_separate_find_plans_at_the_same_least_bound(domain: str, pro
         assert validate(task, outcome.plan).valid
         bounds.append(outcome.bound)
     assert bounds[0] == bounds[1]
+
+
+def test_a_process_kept_inactive_for_its_flow_is_not_merged() -> None:
+    frozen = ROOT / "tests/fixtures/frozen"
+    task = load_task(frozen / "drag-domain.pddl", frozen / "slow-problem.pddl")
+    (drag,) = [p for p in task.processes if p.name == "(drag)"]
+    brake = ir.GroundProcess("(brake)", drag.precondition, (ir.RateTerm("(d)", Poly.const(1)),))
+    task = replace(task, processes=(brake, *task.processes))
+    assert len(merge_processes(task).processes) == len(task.processes) - 1
+    enc = HappeningEncoder(task, EncodingConfig(), make_backend("z3"))
+    assert {"(brake)", "(drag)"} <= {p.name for p in enc.task.processes}
+    assert enc.frozen == {act_symbol(drag)}
