@@ -49,6 +49,9 @@ class EncodingConfig:
     non_polynomial: str = "inactive"  # processes with flows not polynomial: kept off, or "refuse"
     activity_rounds: int = 0  # activities also as the validator's rounds from exact truth
     rounds_on_rejection: int = 2  # ... switched on in place once the validator rejects a model
+    goal_agenda: bool = False  # satisficing: the goal's groups reached one search at a time
+    agenda_bound: int = 6  # ... each search up to this many happenings, else the whole search
+    agenda_wait_points: int = 8  # ... each with at most this many waiting points
     lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from . import ir
+from .agenda import run_agenda
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode
 from .deepen import BoundRecord, deepen, remaining
@@ -31,7 +32,9 @@ from .plan_optimize import (
     target_of,
 )
 from .plan_trim import trim_plan
-from .validate import ValidationReport
+from .validate import ValidationReport, validate
+
+AGENDA_TRIM_S = 1.0  # the longest trimming pass after a goal agenda
 
 STATUS_CODES = {
     "plan": ExitCode.OK,
@@ -82,6 +85,12 @@ def plan_task(
     began = time.time()
     share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
     search = Search(backend, share, emit_dir, optimize, on_bound, measure)
+    if config.goal_agenda and target_of(optimize, task) is None and emit_dir is None:
+        reached = _plan_agenda(task, config, search, time_limit)
+        if reached is not None:
+            return reached
+        if time_limit is not None:  # the complete search, in the time left
+            time_limit = max(0.0, time_limit - (time.time() - began))
     try:
         return _plan_task(task, config, search, time_limit)
     except RejectedModel as exc:
@@ -91,6 +100,44 @@ def plan_task(
         out = _plan_task(task, replace(config, cone_of_influence=False), search, left)
         out.cone_rejected = len(exc.rejected)
         return out
+
+
+def _plan_agenda(
+    task: ir.Task, config: EncodingConfig, search: Search, time_limit: float | None
+) -> Outcome | None:
+    """The goal agenda's plan (:mod:`agenda`), validated and trimmed; None if it fails."""
+    began = time.time()
+    waits = min(config.wait_points, config.agenda_wait_points)
+    each = replace(config, goal_agenda=False, trim_plan=False, wait_points=waits)
+    b = search.bounds
+    cap = range(b.start, min(b.stop, config.agenda_bound + 1), b.step)
+
+    def left() -> float | None:
+        return None if time_limit is None else max(0.0, time_limit - (time.time() - began))
+
+    def stage(part: ir.Task, limit: float | None) -> Outcome:
+        try:
+            return plan_task(part, each, search.backend, cap, limit, None, False, search.on_bound)
+        except (RejectedModel, NoRationalSchedule) as exc:
+            return Outcome("solver-unknown", reason=str(exc))
+
+    stages = run_agenda(task, stage, left)
+    if not stages or (report := validate(task, stages[-1].plan)).failure is not None:
+        return None
+    out = Outcome("plan", sum(s.bound or 0 for s in stages), stages[-1].plan, report)
+    out.records = [r for s in stages for r in s.records]
+    for s in stages:
+        for phase, seconds in s.timings.items():
+            out.timings[phase] = out.timings.get(phase, 0.0) + seconds
+    out.reason = f"goal agenda: {len(stages)} searches"
+    if config.trim_plan:
+        start = time.perf_counter()
+        deadline = None if time_limit is None else began + time_limit
+        # the stages' plans are small searches already: a short tidying pass only
+        until = min(short_deadline(deadline, time.time() - began), time.time() + AGENDA_TRIM_S)
+        out.plan, out.report = trim_plan(task, out.plan, out.report, until)
+        out.timings["trim"] = time.perf_counter() - start
+    return out
 
 
 @dataclass(frozen=True)

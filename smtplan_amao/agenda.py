@@ -1,0 +1,122 @@
+"""A goal agenda: the goal's conjuncts reached group by group, each group a small search.
+
+Deepening pays for every happening of the plan at once, and the checks near the least
+bound grow several-fold with each one. Many goals are conjunctions whose parts can be
+reached one after the other (the AMAO angles of several links): the agenda (after the
+goal agenda of Koehler and Hoffmann) orders the conjuncts, groups those that share a
+fluent or atom, and searches for the first group, then from the state that plan leaves
+for the first two groups, and so on; every search starts from the exact state the
+validator reached at the end of the plan so far (the state of a PDDL+ world decides its
+future), with its own waiting points, and asks for every group reached so far. The
+searches are small (a few happenings each), the plan is their concatenation, validated
+as a whole on the task as written.
+
+Order: a group written by fewer operators first (the goal on a link that fewer joints
+move is reached first, and the later rotations of the joints below it leave it alone);
+ties in the goal's order. The agenda is satisficing (the plan's happenings are not the
+least number); when a group's search fails within its bound, or the state is not
+rational (nonlinear motion), the caller runs the complete search instead.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+from fractions import Fraction
+from typing import Any
+
+from . import ir
+from .encode_cone import cond_vars, effect_writes
+from .plan import Plan
+from .simplify import conjuncts
+
+Stage = Callable[[ir.Task, float | None], Any]  # a search of one stage's task: an Outcome
+
+
+def goal_groups(task: ir.Task) -> list[tuple[ir.Condition, ...]]:
+    """The goal's top-level conjuncts, grouped by shared variables, in agenda order."""
+    items = list(conjuncts(task.goal))
+    groups: list[list[int]] = []
+    owner: dict[str, int] = {}  # a variable -> the group reading it
+    for n, item in enumerate(items):
+        joined = sorted({owner[v] for v in cond_vars(item) if v in owner})
+        group = [n]
+        for g in joined:
+            group += groups[g]
+            groups[g] = []
+        groups.append(sorted(group))
+        for m in group:
+            for v in cond_vars(items[m]):
+                owner[v] = len(groups) - 1
+    live = [g for g in groups if g]
+    writers = _writers(task)
+
+    def weight(group: list[int]) -> tuple[int, int]:
+        names = set().union(*(cond_vars(items[m]) for m in group))
+        return len(set().union(*(writers.get(v, set()) for v in names))), group[0]
+
+    return [tuple(items[m] for m in g) for g in sorted(live, key=weight)]
+
+
+def _writers(task: ir.Task) -> dict[str, set[str]]:
+    """Variable -> names of the operators that may change it."""
+    out: dict[str, set[str]] = {}
+    ops: list[tuple[str, set[str]]] = [
+        *((f"a:{a.name}", effect_writes(a.effects)) for a in task.actions),
+        *((f"e:{e.name}", effect_writes(e.effects)) for e in task.events),
+        *(
+            (f"p:{p.name}", effect_writes(p.effects) | {r.fluent for r in p.rates})
+            for p in task.processes
+        ),
+    ]
+    for name, written in ops:
+        for v in written:
+            out.setdefault(v, set()).add(name)
+    return out
+
+
+def stage_task(task: ir.Task, true: frozenset[str], values: dict, goal: ir.Condition) -> ir.Task:
+    """``task`` started from a state (atoms, exact values) and asked for ``goal``."""
+    atoms = frozenset(a for a in true if a in set(task.atoms))
+    return replace(task, init_true=atoms, init_values=dict(values), goal=goal)
+
+
+def rational_values(values: dict) -> dict[str, Fraction] | None:
+    """The state's values if they are all rational (a stage's initial state), else None."""
+    if all(isinstance(v, (Fraction, int)) for v in values.values()):
+        return {k: Fraction(v) for k, v in values.items()}
+    return None
+
+
+def shifted(prefix: Plan, stage: Plan, offset: Fraction, end: Fraction) -> Plan:
+    """``prefix`` followed by ``stage``'s steps ``offset`` later, ending at ``end``."""
+    steps = [*prefix.steps, *(replace(s, time=s.time + offset, line=0) for s in stage.steps)]
+    last = steps[-1].time if steps else Fraction(0)
+    return Plan(steps, end if end > last else None, prefix.source)
+
+
+def run_agenda(task: ir.Task, stage: Stage, time_left: Callable[[], float | None]) -> list:
+    """The stages' outcomes, the last one reaching the whole goal; [] when a stage fails
+    (or the goal has a single group). Each outcome's plan is shifted into the whole plan:
+    ``outcome.plan`` is the plan so far."""
+    groups = goal_groups(task)
+    if len(groups) < 2:
+        return []
+    plan, offset = Plan([], None, "<agenda>"), Fraction(0)
+    true, values = task.init_true, dict(task.init_values)
+    done: list = []
+    for k in range(1, len(groups) + 1):
+        goal = ir.And(tuple(c for g in groups[:k] for c in g))
+        out = stage(stage_task(task, true, values, goal), time_left())
+        if out.status != "plan" or out.plan is None or out.report is None:
+            return []
+        report = out.report
+        end = offset + Fraction(report.end_time)
+        plan = shifted(plan, out.plan, offset, end)
+        exact = rational_values(dict(report.final_state.values))
+        if exact is None and k < len(groups):
+            return []
+        true, values, offset = report.final_state.true, exact or {}, end
+        out.plan = plan
+        done.append(out)
+    return done

@@ -1,0 +1,94 @@
+"""The goal agenda: groups of goal conjuncts reached one small search at a time."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from fractions import Fraction
+from pathlib import Path
+
+from smtplan_amao import ir
+from smtplan_amao.agenda import goal_groups, rational_values, run_agenda, shifted
+from smtplan_amao.encoding_config import EncodingConfig, get_preset
+from smtplan_amao.pipeline import load_task
+from smtplan_amao.plan import Plan, PlanStep
+from smtplan_amao.planner import plan_task
+from smtplan_amao.validate import validate
+
+ROOT = Path(__file__).parent.parent
+AGENDA = EncodingConfig(goal_agenda=True)
+
+
+def _task(domain: str, problem: str) -> ir.Task:
+    return load_task(ROOT / f"domains/{domain}.pddl", ROOT / f"instances/problems/{problem}.pddl")
+
+
+def _names(group: tuple[ir.Condition, ...]) -> set[str]:
+    return {v for c in group for v in c.expr.variables()}
+
+
+def test_groups_share_a_fluent_and_the_least_written_come_first() -> None:
+    task = _task("nog-modified", "modified/nog/n12-t1")
+    groups = goal_groups(task)
+    assert sum(len(g) for g in groups) == 7 and len(groups) == 6
+    assert _names(groups[0]) == {"(angle l11 v)"}  # moved by joints 11 and 12 only
+    assert _names(groups[-1]) == {"(angle l3 v)"}  # moved by joints 3 to 12
+    (window,) = [g for g in groups if len(g) == 2]  # 49.2 < angle l5 h < 62.8
+    assert _names(window) == {"(angle l5 h)"}
+
+
+def test_the_agenda_reaches_the_goal_in_several_searches_and_the_plan_validates() -> None:
+    task = _task("nog-modified", "modified/nog/n06-t2")
+    searches: list[ir.Task] = []
+
+    def stage(part: ir.Task, limit: float | None):
+        searches.append(part)
+        return plan_task(part, EncodingConfig(trim_plan=False), bounds=range(7))
+
+    stages = run_agenda(task, stage, lambda: None)
+    assert len(stages) == len(goal_groups(task)) == len(searches) > 1
+    assert validate(task, stages[-1].plan).valid
+    # each search starts where the plan before it left the world
+    for part, before in zip(searches[1:], stages, strict=False):
+        assert part.init_true == before.report.final_state.true & set(task.atoms)
+    outcome = plan_task(task, AGENDA, bounds=range(31))
+    assert outcome.status == "plan" and outcome.reason.startswith("goal agenda")
+    assert validate(task, outcome.plan).valid
+
+
+def test_gravity_moves_the_world_between_searches_and_the_plan_still_validates() -> None:
+    task = _task("mcu-modified", "modified/mcu-1/n05-t3")
+    outcome = plan_task(task, AGENDA, bounds=range(31))
+    assert outcome.status == "plan" and outcome.reason.startswith("goal agenda")
+    assert validate(task, outcome.plan).valid
+
+
+def test_a_failed_search_hands_over_to_the_complete_search() -> None:
+    task = _task("nog-modified", "modified/nog/n05-t1")
+    fallback = plan_task(task, replace(AGENDA, agenda_bound=0), bounds=range(31))
+    default = plan_task(task, EncodingConfig(), bounds=range(31))
+    assert fallback.status == default.status == "plan"
+    assert not fallback.reason.startswith("goal agenda")
+    assert fallback.bound == default.bound  # the least bound: the complete search's
+    assert validate(task, fallback.plan).valid
+
+
+def test_a_goal_of_one_group_is_left_to_the_complete_search() -> None:
+    task = _task("nog-modified", "modified/nog/n03-t1")
+    assert isinstance(task.goal, ir.And)
+    one = replace(task, goal=task.goal.items[0])
+    assert run_agenda(one, lambda part, limit: None, lambda: None) == []
+
+
+def test_stages_are_joined_in_time_and_irrational_states_stop_the_agenda() -> None:
+    first = Plan([PlanStep(Fraction(0), "(a)")])
+    second = Plan([PlanStep(Fraction(1), "(b)")])
+    joined = shifted(first, second, Fraction(5, 2), Fraction(9))
+    assert [(s.time, s.action) for s in joined.steps] == [(0, "(a)"), (Fraction(7, 2), "(b)")]
+    assert joined.end_time == 9
+    assert rational_values({"x": Fraction(1, 3), "y": 2}) == {"x": Fraction(1, 3), "y": 2}
+    assert rational_values({"x": 2**0.5}) is None
+
+
+def test_the_preset_switches_the_agenda_on() -> None:
+    assert get_preset("agenda").goal_agenda
+    assert not EncodingConfig().goal_agenda
