@@ -11,6 +11,7 @@ rejects is an internal error and is never returned.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -250,24 +251,32 @@ def tidy_times(
     report: ValidationReport,
     gap: Fraction = Fraction(0),
     empty: ValidationReport | None = None,
+    deadline: float | None = None,
 ) -> tuple[Plan, ValidationReport]:
     """Short decimal times in place of a model's long ones (nonlinear solving picks
     dyadic sample points such as 10.900000000000002131628...), when the validator
-    accepts the rounded plan and its steps stay ``gap`` apart; otherwise the plan as
-    it is."""
+    accepts the rounded plan and its steps stay ``gap`` apart; otherwise (or past
+    ``deadline``, ``time.time()``) the plan as it is."""
     times = [s.time for s in plan.steps] + [plan.end()]
     if all(_decimal(t) for t in times):
         return plan, report
-    return _rounded(task, plan, gap, empty) or (plan, report)
+    return _rounded(task, plan, gap, empty, deadline) or (plan, report)
 
 
 def _rounded(
-    task: ir.Task, plan: Plan, gap: Fraction, empty: ValidationReport | None = None
+    task: ir.Task,
+    plan: Plan,
+    gap: Fraction,
+    empty: ValidationReport | None = None,
+    deadline: float | None = None,
 ) -> tuple[Plan, ValidationReport] | None:
     """The first rounding of the plan's times (1/1000, 1/10^6, 1/10^9; nearest, up, down)
-    that the validator accepts, its steps ``gap`` apart; None if none does."""
+    that the validator accepts, its steps ``gap`` apart; None if none does (or none
+    before ``deadline``)."""
     for den in DENOMINATORS[:3]:
         for mode in ("near", "up", "down"):
+            if deadline is not None and time.time() > deadline:
+                return None
             steps = [
                 PlanStep(_round_time(s.time, den, mode), s.action, s.duration) for s in plan.steps
             ]

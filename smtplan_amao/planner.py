@@ -14,7 +14,7 @@ from typing import Any
 from . import ir
 from .agenda import run_agenda
 from .backend_registry import make_backend
-from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode
+from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode, tidy_times
 from .deepen import BoundRecord, deepen, remaining
 from .encode_activity import settle_from_exact
 from .encode_flows import ACT
@@ -34,7 +34,7 @@ from .plan_optimize import (
 from .plan_trim import trim_plan
 from .validate import ValidationReport, validate
 
-AGENDA_TRIM_S = 1.0  # the longest trimming pass after a goal agenda
+AGENDA_TRIM_S = 1.0  # the longest trimming (and tidying) pass after a goal agenda
 
 STATUS_CODES = {
     "plan": ExitCode.OK,
@@ -77,6 +77,7 @@ def plan_task(
     optimize: bool | str = False,
     on_bound: Any = None,
     measure: bool = False,
+    stage: bool = False,
 ) -> Outcome:
     """Deepen, decode and validate; see :func:`_plan_task`. The validator simulates the
     whole task, the cone of influence only what reaches the goal: when a part the cone
@@ -84,7 +85,7 @@ def plan_task(
     made the validator reject every model, the search starts again with all of it."""
     began = time.time()
     share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
-    search = Search(backend, share, emit_dir, optimize, on_bound, measure)
+    search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage)
     if config.goal_agenda and target_of(optimize, task) is None and emit_dir is None:
         reached = _plan_agenda(task, config, search, time_limit)
         if reached is not None:
@@ -117,7 +118,9 @@ def _plan_agenda(
 
     def stage(part: ir.Task, limit: float | None) -> Outcome:
         try:
-            return plan_task(part, each, search.backend, cap, limit, None, False, search.on_bound)
+            return plan_task(
+                part, each, search.backend, cap, limit, None, False, search.on_bound, stage=True
+            )
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))
 
@@ -137,6 +140,10 @@ def _plan_agenda(
         until = min(short_deadline(deadline, time.time() - began), time.time() + AGENDA_TRIM_S)
         out.plan, out.report = trim_plan(task, out.plan, out.report, until)
         out.timings["trim"] = time.perf_counter() - start
+    start = time.perf_counter()  # the searches' times were left as the models gave them
+    until = time.time() + AGENDA_TRIM_S
+    out.plan, out.report = tidy_times(task, out.plan, out.report, deadline=until)
+    out.timings["tidy"] = time.perf_counter() - start
     return out
 
 
@@ -150,6 +157,7 @@ class Search:
     optimize: bool | str
     on_bound: Any
     measure: bool
+    stage: bool = False  # a goal agenda's search: no reachability analysis, no tidying
 
 
 def _plan_task(
@@ -158,7 +166,7 @@ def _plan_task(
     began = time.time()
     deadline = None if time_limit is None else began + time_limit
     start = time.perf_counter()
-    why = unreachable_goal(task, config.max_taylor_degree)
+    why = None if search.stage else unreachable_goal(task, config.max_taylor_degree)
     if why is not None:  # no bound can help: say so rather than search them all
         setup = {"setup": time.perf_counter() - start}
         return Outcome("no-plan-in-bound", reason=why, timings=setup)
@@ -197,7 +205,7 @@ def _plan_task(
         n = result.bound
         start = time.perf_counter()
         seen = len(out.rejected)
-        decoded = _decode_some_model(task, enc, n, deadline, out.rejected)
+        decoded = _decode_some_model(task, enc, n, deadline, out.rejected, not search.stage)
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
         todo = [*result.open_below, *(m for m in todo if m > n)]
@@ -254,6 +262,7 @@ def _decode_some_model(
     n: int,
     deadline: float | None,
     rejected: list[str],
+    tidy: bool = True,
     tries: int = 4,
 ) -> tuple[Plan, ValidationReport] | None:
     """The first model of bound ``n`` that gives a validated plan: a model whose actions
@@ -261,7 +270,7 @@ def _decode_some_model(
     approximation, recorded in ``rejected``), is excluded and the solver asked again."""
     for _ in range(tries):
         try:
-            return decode(task, enc, n, deadline=deadline)
+            return decode(task, enc, n, tidy=tidy, deadline=deadline)
         except (NoRationalSchedule, RejectedModel) as exc:
             if isinstance(exc, RejectedModel):
                 rejected.append(str(exc))

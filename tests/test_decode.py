@@ -3,6 +3,7 @@ when the validator accepts them (``tidy_times``)."""
 
 from __future__ import annotations
 
+import time
 from fractions import Fraction
 
 from smtplan_amao.decode import tidy_times
@@ -42,6 +43,9 @@ def test_tidy_rounds_a_valid_plan_and_keeps_it_valid() -> None:
     assert tidy_report.valid and validate(task, tidy).valid
     assert all(_short(s.time) for s in tidy.steps) and _short(tidy.end())
     assert not all(_short(s.time) for s in ugly.steps)
+    # past its deadline the pass gives the plan back as it is
+    late, late_report = tidy_times(task, ugly, report, deadline=time.time() - 1)
+    assert late is ugly and late_report is report
 
 
 def test_layouts_give_every_irrational_instant_a_happening_of_its_own() -> None:
