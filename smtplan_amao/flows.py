@@ -104,6 +104,13 @@ def lie_series(fluent: str, rates: Mapping[str, Poly]) -> list[Poly]:
         terms.append(nxt)
 
 
+def check_reads(rates: Rates, values: Mapping[str, Num]) -> None:
+    """Raise :class:`UndefinedFluent` if a rate reads a fluent without a value."""
+    for rate in rates.values():
+        for name in rate.variables():
+            _lookup(values)(name)
+
+
 def trajectories(rates: Rates, values: Mapping[str, Num]) -> dict[str, UPoly]:
     """Each moving fluent's value as a polynomial in the elapsed time ``tau``."""
     out: dict[str, UPoly] = {}

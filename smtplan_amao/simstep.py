@@ -16,7 +16,7 @@ from typing import Any
 
 from . import ir
 from .evaluate import State, compares_in, exact_signs, holds_with
-from .flows import Rates, UPoly, active_rates, advance, along, trajectories
+from .flows import Rates, UPoly, active_rates, advance, along, check_reads, trajectories
 from .poly import Poly
 from .roots import Num, compare, exact_sign, normalize, roots_in
 
@@ -34,20 +34,24 @@ class Dynamics:
 def right_signs(
     state: State, rates: Rates, exact: Callable[[ir.Compare], int] | None = None
 ) -> Callable[[ir.Compare], int]:
-    """``sign_of(compare)``: the sign of each comparison on ``(t, t + eps)``; one that
-    reads no moving fluent keeps its sign now (``exact``, the state's shared memo)."""
-    traj = trajectories(rates, state.values)
-    moving = frozenset(traj)
+    """``sign_of(compare)``: the sign of each comparison on ``(t, t + eps)``. Motion is
+    continuous, so a comparison that is not zero now keeps its sign now (``exact``, the
+    state's shared memo), as does one that reads no moving fluent; only one at zero
+    under motion needs its trajectory (the first non-zero term of its series)."""
+    check_reads(rates, state.values)
+    moving = frozenset(rates)
     now = exact or exact_signs(state)
     memo: dict[Poly, int] = {}
+    traj: dict[str, UPoly] = {}  # built at the first comparison that needs it
 
     def sign_of(cmp: ir.Compare) -> int:
         found = memo.get(cmp.expr)
         if found is None:
-            if cmp.expr.variables() & moving:
+            found = now(cmp)
+            if found == 0 and cmp.expr.variables() & moving:
+                if not traj:
+                    traj.update(trajectories(rates, state.values))
                 found = _first_sign(along(cmp.expr, traj, state.values))
-            else:
-                found = now(cmp)
             memo[cmp.expr] = found
         return found
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import pytest
 import sympy
 
 from smtplan_amao.poly import Poly
@@ -33,3 +34,18 @@ def test_only_single_fluent_linear_expressions_snap() -> None:
 def test_a_root_at_zero_is_factored_out() -> None:
     roots = real_roots([Fraction(0), sympy.sqrt(2), Fraction(1)])
     assert roots == [-sympy.sqrt(2), Fraction(0)]
+
+
+def test_right_limit_signs_follow_the_motion_only_at_zero() -> None:
+    from smtplan_amao import ir
+    from smtplan_amao.evaluate import State, UndefinedFluent
+    from smtplan_amao.simstep import right_signs
+
+    x = Poly.var("x")
+    state = State(frozenset(), {"x": Fraction(5), "y": Fraction(1)})
+    sign_of = right_signs(state, {"x": Poly.const(-2)})
+    assert sign_of(ir.Compare(">", x - 5)) == -1  # at zero: the motion decides
+    assert sign_of(ir.Compare(">", x - 3)) == 1  # not at zero: its sign now
+    assert sign_of(ir.Compare(">", Poly.var("y") - 1)) == 0  # not moving
+    with pytest.raises(UndefinedFluent):  # a rate reading a fluent without a value
+        right_signs(state, {"x": Poly.var("z")})
