@@ -14,8 +14,10 @@ as a whole on the task as written.
 Order: a group written by fewer operators first (the goal on a link that fewer joints
 move is reached first, and the later rotations of the joints below it leave it alone);
 ties in the goal's order. The agenda is satisficing (the plan's happenings are not the
-least number); when a group's search fails within its bound, or the state is not
-rational (nonlinear motion), the caller runs the complete search instead.
+least number). A search starts from rational values: after an irrational crossing
+(MCUA) the next one starts at the world's first happening with rational values (a link
+that came to rest), if there is one among the next few. When a group's search fails
+within its bound, or no rational start is found, the caller runs the complete search.
 """
 
 from __future__ import annotations
@@ -27,9 +29,13 @@ from typing import Any
 
 from . import ir
 from .encode_cone import cond_vars, effect_writes
+from .encode_wait import empty_run, waiting_points
+from .evaluate import State
 from .plan import Plan
 from .simplify import conjuncts
+from .trace import ValidationReport
 
+RATIONAL_LOOKAHEAD = 8  # happenings of the world searched for a rational state
 Stage = Callable[[ir.Task, float | None], Any]  # a search of one stage's task: an Outcome
 
 
@@ -107,16 +113,40 @@ def run_agenda(task: ir.Task, stage: Stage, time_left: Callable[[], float | None
     done: list = []
     for k in range(1, len(groups) + 1):
         goal = ir.And(tuple(c for g in groups[:k] for c in g))
-        out = stage(stage_task(task, true, values, goal), time_left())
+        part = stage_task(task, true, values, goal)
+        out = stage(part, time_left())
+        own = out.plan  # the search's plan, before it is joined to the others
         if out.status != "plan" or out.plan is None or out.report is None:
             return []
         report = out.report
         end = offset + Fraction(report.end_time)
         plan = shifted(plan, out.plan, offset, end)
-        exact = rational_values(dict(report.final_state.values))
-        if exact is None and k < len(groups):
-            return []
-        true, values, offset = report.final_state.true, exact or {}, end
         out.plan = plan
         done.append(out)
+        if k == len(groups):
+            break
+        rational = _rational_start(part, own, report)
+        if rational is None:
+            return []
+        wait, state = rational
+        true, values, offset = state.true, dict(state.values), end + wait
     return done
+
+
+def _rational_start(
+    part: ir.Task, plan: Plan, report: ValidationReport
+) -> tuple[Fraction, State] | None:
+    """Where the next search may start after ``plan`` (a search's own, on ``part``):
+    its end state if rational, else the first happening with rational values of the
+    world left to itself after it (MCUA: a link that came to rest), as (delay after the
+    plan's end, state); None if there is none among the next few."""
+    state, end = report.final_state, Fraction(report.end_time)
+    exact = rational_values(dict(state.values))
+    if exact is not None:
+        return Fraction(0), replace(state, values=exact)
+    later = empty_run(part, len(report.happenings) + RATIONAL_LOOKAHEAD, plan)
+    points = waiting_points(part, RATIONAL_LOOKAHEAD, later, after=end) if later else []
+    if not points:
+        return None
+    at, found = points[0]
+    return at - end, replace(found, values=rational_values(dict(found.values)) or {})

@@ -40,23 +40,26 @@ GRID = Fraction(1, 1000)  # an irrational instant of rest is offered rounded up 
 BUDGET_S = 5.0  # the simulation stops at its first happening after this (slow exact roots)
 
 
-def empty_run(task: ir.Task, limit: int) -> ValidationReport | None:
-    """The empty plan simulated to its first ``limit`` happenings after time 0 (within
-    :data:`BUDGET_S`); None without waiting points or processes."""
+def empty_run(task: ir.Task, limit: int, plan: Plan | None = None) -> ValidationReport | None:
+    """The empty plan (or the world after ``plan``'s steps) simulated to its first
+    ``limit`` happenings after time 0 (within :data:`BUDGET_S`); None without waiting
+    points or processes."""
     if limit <= 0 or not task.processes:
         return None
+    steps = [] if plan is None else list(plan.steps)
     budget = time.monotonic() + BUDGET_S
-    return simulate(task, Plan(end_time=HORIZON), max_happenings=limit + 1, deadline=budget)
+    run = Plan(steps, end_time=HORIZON)
+    return simulate(task, run, max_happenings=len(steps) + limit + 1, deadline=budget)
 
 
 def waiting_points(
-    task: ir.Task, limit: int, report: ValidationReport | None = None
+    task: ir.Task, limit: int, report: ValidationReport | None = None, after: Any = 0
 ) -> list[tuple[Fraction, State]]:
-    """The first ``limit`` happenings of the empty plan after time 0 (time, state after
-    their events), before any failure, with rational values only; ``report`` is the
-    empty plan's run if already simulated. A point at rest (no process active) at an
-    irrational instant is offered at the next multiple of :data:`GRID` (its state holds
-    until an action); one in motion is left out."""
+    """The first ``limit`` happenings of the empty plan after time ``after`` (time, state
+    after their events), before any failure, with rational values only; ``report`` is the
+    empty plan's run if already simulated (or a plan's run on after its end, ``after``).
+    A point at rest (no process active) at an irrational instant is offered at the next
+    multiple of :data:`GRID` (its state holds until an action); one in motion is left out."""
     report = empty_run(task, limit) if report is None else report
     if report is None or limit <= 0:
         return []
@@ -64,7 +67,9 @@ def waiting_points(
     # a failure's happening is not a point; the budget stops after a complete one
     stop = failure.time if failure is not None and failure.kind != "budget" else HORIZON
     points = []
-    for happening in report.happenings[1:]:
+    for happening in report.happenings:
+        if compare(happening.time, after) <= 0:
+            continue
         if compare(happening.time, stop) >= 0 or len(points) == limit:
             break
         at, state = happening.time, happening.state

@@ -12,11 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from smtplan_amao.encode_wait import HORIZON, rational_above, waiting_points
+from smtplan_amao.encode_wait import HORIZON, empty_run, rational_above, waiting_points
 from smtplan_amao.encoding_config import EncodingConfig, get_preset
 from smtplan_amao.errors import InputError
 from smtplan_amao.pipeline import load_task
-from smtplan_amao.plan import Plan
+from smtplan_amao.plan import Plan, PlanStep
 from smtplan_amao.planner import plan_task
 from smtplan_amao.roots import compare
 from smtplan_amao.validate import simulate, validate
@@ -40,6 +40,15 @@ def test_the_points_are_the_empty_plans_happenings_after_their_events() -> None:
     first, second = (s for _, s in points)
     assert "(a-empty)" in first.true and first.values["(b)"] == 3
     assert second.values["(a)"] == 0 and second.values["(b)"] == 0
+
+
+def test_the_world_after_a_plan_offers_the_points_after_its_end() -> None:
+    task = task_of("plug")
+    plan = Plan([PlanStep(Fraction(1, 2), "(plug)")], end_time=Fraction(3))
+    run = empty_run(task, 4, plan)
+    assert run is not None and any(h.time == Fraction(1, 2) for h in run.happenings)
+    assert [t for t, _ in waiting_points(task, 4, run, after=Fraction(3))] == [5]
+    assert [t for t, _ in waiting_points(task, 4, run)] == [Fraction(1, 2), 2, 5]
 
 
 def test_the_limit_bounds_the_points() -> None:
