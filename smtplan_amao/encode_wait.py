@@ -57,7 +57,7 @@ def waiting_points(
 ) -> list[tuple[Fraction, State]]:
     """The first ``limit`` happenings of the empty plan after time ``after`` (time, state
     after their events), before any failure, with rational values only; ``report`` is the
-    empty plan's run if already simulated (or a plan's run on after its end, ``after``).
+    empty plan's run if already simulated (or a plan's run continued past its end).
     A point at rest (no process active) at an irrational instant is offered at the next
     multiple of :data:`GRID` (its state holds until an action); one in motion is left out."""
     report = empty_run(task, limit) if report is None else report

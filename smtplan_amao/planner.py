@@ -136,7 +136,7 @@ def _plan_agenda(
     if config.trim_plan:
         start = time.perf_counter()
         deadline = None if time_limit is None else began + time_limit
-        # the stages' plans are small searches already: a short tidying pass only
+        # the searches were small and their plans short: a short trimming pass only
         until = min(short_deadline(deadline, time.time() - began), time.time() + AGENDA_TRIM_S)
         out.plan, out.report = trim_plan(task, out.plan, out.report, until)
         out.timings["trim"] = time.perf_counter() - start
