@@ -266,6 +266,8 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
         if out.waiting_points:
             click.echo(f"waiting points: {out.waiting_points}", err=True)
+        if out.plan is not None and out.reason:  # how the plan was found (the agenda)
+            click.echo(out.reason, err=True)
         if out.rejected:  # models the validator rejected, excluded before this answer
             click.echo(f"rejected models: {len(out.rejected)}", err=True)
         if out.resettled:  # the search started again with the exact settling

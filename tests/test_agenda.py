@@ -6,11 +6,15 @@ from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
 
+import pytest
+
 from smtplan_amao import ir
 from smtplan_amao.agenda import goal_groups, rational_values, run_agenda, shifted
+from smtplan_amao.cli import main
 from smtplan_amao.encoding_config import EncodingConfig, get_preset
+from smtplan_amao.errors import ExitCode
 from smtplan_amao.pipeline import load_task
-from smtplan_amao.plan import Plan, PlanStep
+from smtplan_amao.plan import Plan, PlanStep, read_plan
 from smtplan_amao.planner import plan_task
 from smtplan_amao.validate import validate
 
@@ -92,3 +96,17 @@ def test_stages_are_joined_in_time_and_irrational_states_stop_the_agenda() -> No
 def test_the_preset_switches_the_agenda_on() -> None:
     assert get_preset("agenda").goal_agenda
     assert not EncodingConfig().goal_agenda
+
+
+def test_the_command_line_names_the_agenda_and_prints_a_plan_that_validates(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    domain = ROOT / "domains/nog-modified.pddl"
+    problem = ROOT / "instances/problems/modified/nog/n06-t2.pddl"
+    plan_file = tmp_path / "agenda.plan"
+    args = ["plan", str(domain), str(problem), "--encoding", "agenda", "-v"]
+    assert main([*args, "--plan-file", str(plan_file)]) == ExitCode.OK
+    err = capsys.readouterr().err
+    assert "goal agenda: " in err and " searches" in err
+    task = load_task(domain, problem)
+    assert validate(task, read_plan(plan_file)).valid
