@@ -33,7 +33,8 @@ def main(out: Path) -> None:
         solved = [(r["params"]["links"], r["cpu_s"]) for r in part if r["reason"] == "plan"]
         failed = [r["params"]["links"] for r in part if r["reason"] != "plan"]
         label = {"nog": "NoG", "mcu": "MCU 0.5"}[gravity]
-        ax.scatter(*zip(*solved), marker=marker, label=f"{label} solved", alpha=0.7)
+        links, seconds = [n for n, _ in solved], [s for _, s in solved]
+        ax.scatter(links, seconds, marker=marker, label=f"{label} solved", alpha=0.7)
         if failed:
             ax.scatter(failed, [LIMIT] * len(failed), marker="x", label=f"{label} out of time")
     ax.set_xlabel("links")
