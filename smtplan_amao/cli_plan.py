@@ -93,8 +93,9 @@ def _progress(verbose: bool, member: str = "") -> Any:
     def show(r: BoundRecord) -> None:
         if verbose:
             size = f", {r.variables} variables, {r.assertions} assertions" if r.variables else ""
+            where = f"search {r.search}, " if r.search else ""  # of the goal agenda
             click.echo(
-                f"{tag}bound {r.bound}: {r.result} (encode {r.encode_s:.3f}s, "
+                f"{tag}{where}bound {r.bound}: {r.result} (encode {r.encode_s:.3f}s, "
                 f"solve {r.solve_s:.3f}s{size})",
                 err=True,
             )
@@ -120,6 +121,7 @@ def outcome_json(out: Outcome) -> dict[str, Any]:
             "solve_s": round(r.solve_s, 6),
             "variables": r.variables,
             "assertions": r.assertions,
+            **({"search": r.search} if r.search else {}),
         }
         for r in out.records
     ]

@@ -26,6 +26,7 @@ class BoundRecord:
     solve_s: float
     variables: int = 0
     assertions: int = 0
+    search: int = 0  # the goal agenda's search it belongs to (1, 2, ...); 0: no agenda
 
 
 @dataclass

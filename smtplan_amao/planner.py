@@ -116,10 +116,18 @@ def _plan_agenda(
     def left() -> float | None:
         return None if time_limit is None else max(0.0, time_limit - (time.time() - began))
 
+    searches = [0]
+
+    def labelled(record: BoundRecord) -> None:  # which search a bound belongs to
+        record.search = searches[0]
+        if search.on_bound is not None:
+            search.on_bound(record)
+
     def stage(part: ir.Task, limit: float | None) -> Outcome:
+        searches[0] += 1
         try:
             return plan_task(
-                part, each, search.backend, cap, limit, None, False, search.on_bound, stage=True
+                part, each, search.backend, cap, limit, None, False, labelled, search.measure, True
             )
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
@@ -110,3 +111,15 @@ def test_the_command_line_names_the_agenda_and_prints_a_plan_that_validates(
     assert "goal agenda: " in err and " searches" in err
     task = load_task(domain, problem)
     assert validate(task, read_plan(plan_file)).valid
+
+
+def test_the_json_names_the_search_of_every_bound(capsys: pytest.CaptureFixture[str]) -> None:
+    domain = ROOT / "domains/nog-modified.pddl"
+    problem = ROOT / "instances/problems/modified/nog/n06-t2.pddl"
+    args = ["plan", str(domain), str(problem), "--encoding", "agenda", "--format", "json"]
+    assert main(args) == ExitCode.OK
+    data = json.loads(capsys.readouterr().out)
+    searches = [b["search"] for b in data["bounds"]]
+    assert searches == sorted(searches) and searches[0] == 1 and searches[-1] > 1
+    assert all(b["variables"] > 0 for b in data["bounds"])  # sizes as for the default
+    assert data["reason"].startswith("goal agenda")
