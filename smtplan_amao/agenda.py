@@ -28,7 +28,7 @@ from fractions import Fraction
 from typing import Any
 
 from . import ir
-from .encode_cone import cond_vars, effect_writes
+from .encode_cone import cond_vars, writes
 from .encode_wait import empty_run, waiting_points
 from .evaluate import State
 from .plan import Plan
@@ -67,17 +67,10 @@ def goal_groups(task: ir.Task) -> list[tuple[ir.Condition, ...]]:
 def _writers(task: ir.Task) -> dict[str, set[str]]:
     """Variable -> names of the operators that may change it."""
     out: dict[str, set[str]] = {}
-    ops: list[tuple[str, set[str]]] = [
-        *((f"a:{a.name}", effect_writes(a.effects)) for a in task.actions),
-        *((f"e:{e.name}", effect_writes(e.effects)) for e in task.events),
-        *(
-            (f"p:{p.name}", effect_writes(p.effects) | {r.fluent for r in p.rates})
-            for p in task.processes
-        ),
-    ]
-    for name, written in ops:
-        for v in written:
-            out.setdefault(v, set()).add(name)
+    for kind, ops in (("a", task.actions), ("e", task.events), ("p", task.processes)):
+        for op in ops:
+            for v in writes(op):
+                out.setdefault(v, set()).add(f"{kind}:{op.name}")
     return out
 
 
@@ -101,13 +94,15 @@ def shifted(prefix: Plan, stage: Plan, offset: Fraction, end: Fraction) -> Plan:
     return Plan(steps, end if end > last else None, prefix.source)
 
 
-def run_agenda(task: ir.Task, stage: Stage, time_left: Callable[[], float | None]) -> list:
-    """The stages' outcomes, the last one reaching the whole goal; [] when a stage fails
-    (or the goal has a single group). Each outcome's plan is shifted into the whole plan:
-    ``outcome.plan`` is the plan so far."""
+def run_agenda(
+    task: ir.Task, stage: Stage, time_left: Callable[[], float | None]
+) -> tuple[list, Plan | None]:
+    """The stages' outcomes (each with its own plan and report), the last one reaching
+    the whole goal, and their plans joined in time; ([], None) when a stage fails (or the
+    goal has a single group)."""
     groups = goal_groups(task)
     if len(groups) < 2:
-        return []
+        return [], None
     plan, offset = Plan([], None, "<agenda>"), Fraction(0)
     true, values = task.init_true, dict(task.init_values)
     done: list = []
@@ -115,22 +110,20 @@ def run_agenda(task: ir.Task, stage: Stage, time_left: Callable[[], float | None
         goal = ir.And(tuple(c for g in groups[:k] for c in g))
         part = stage_task(task, true, values, goal)
         out = stage(part, time_left())
-        own = out.plan  # the search's plan, before it is joined to the others
         if out.status != "plan" or out.plan is None or out.report is None:
-            return []
+            return [], None
         report = out.report
         end = offset + Fraction(report.end_time)
         plan = shifted(plan, out.plan, offset, end)
-        out.plan = plan
         done.append(out)
         if k == len(groups):
             break
-        rational = _rational_start(part, own, report)
+        rational = _rational_start(part, out.plan, report)
         if rational is None:
-            return []
+            return [], None
         wait, state = rational
         true, values, offset = state.true, dict(state.values), end + wait
-    return done
+    return done, plan
 
 
 def _rational_start(
@@ -148,5 +141,5 @@ def _rational_start(
     points = waiting_points(part, RATIONAL_LOOKAHEAD, later, after=end) if later else []
     if not points:
         return None
-    at, found = points[0]
-    return at - end, replace(found, values=rational_values(dict(found.values)) or {})
+    at, found = points[0]  # the waiting points' values are rational
+    return at - end, found

@@ -32,10 +32,11 @@ def merge_processes(task: ir.Task, apart: frozenset[str] = frozenset()) -> ir.Ta
     """``task`` with the effect-free processes of equal preconditions merged, except those
     named in ``apart``; a merged process keeps the name and place of the first of its
     class."""
+    keys = {id(p): precondition_key(p.precondition) for p in task.processes}
     classes: dict[frozenset[ir.Condition], list[ir.GroundProcess]] = {}
     for proc in task.processes:
         if _mergeable(proc, apart):
-            classes.setdefault(precondition_key(proc.precondition), []).append(proc)
+            classes.setdefault(keys[id(proc)], []).append(proc)
     if all(len(members) == 1 for members in classes.values()):
         return task
     merged: list[ir.GroundProcess] = []
@@ -43,7 +44,7 @@ def merge_processes(task: ir.Task, apart: frozenset[str] = frozenset()) -> ir.Ta
         if not _mergeable(proc, apart):
             merged.append(proc)
             continue
-        members = classes[precondition_key(proc.precondition)]
+        members = classes[keys[id(proc)]]
         if members[0] is proc:
             rates = tuple(r for member in members for r in member.rates)
             merged.append(replace(proc, rates=rates))

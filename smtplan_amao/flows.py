@@ -106,9 +106,10 @@ def lie_series(fluent: str, rates: Mapping[str, Poly]) -> list[Poly]:
 
 def check_reads(rates: Rates, values: Mapping[str, Num]) -> None:
     """Raise :class:`UndefinedFluent` if a rate reads a fluent without a value."""
+    get = _lookup(values)
     for rate in rates.values():
         for name in rate.variables():
-            _lookup(values)(name)
+            get(name)
 
 
 def trajectories(rates: Rates, values: Mapping[str, Num]) -> dict[str, UPoly]:

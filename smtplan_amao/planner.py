@@ -132,10 +132,10 @@ def _plan_agenda(
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))
 
-    stages = run_agenda(task, stage, left)
-    if not stages or (report := validate(task, stages[-1].plan)).failure is not None:
+    stages, plan = run_agenda(task, stage, left)
+    if plan is None or (report := validate(task, plan)).failure is not None:
         return None
-    out = Outcome("plan", sum(s.bound or 0 for s in stages), stages[-1].plan, report)
+    out = Outcome("plan", sum(s.bound or 0 for s in stages), plan, report)
     out.records = [r for s in stages for r in s.records]
     for s in stages:
         for phase, seconds in s.timings.items():

@@ -49,9 +49,9 @@ def test_the_agenda_reaches_the_goal_in_several_searches_and_the_plan_validates(
         searches.append(part)
         return plan_task(part, EncodingConfig(trim_plan=False), bounds=range(7))
 
-    stages = run_agenda(task, stage, lambda: None)
+    stages, plan = run_agenda(task, stage, lambda: None)
     assert len(stages) == len(goal_groups(task)) == len(searches) > 1
-    assert validate(task, stages[-1].plan).valid
+    assert plan is not None and validate(task, plan).valid
     # each search starts where the plan before it left the world
     for part, before in zip(searches[1:], stages, strict=False):
         assert part.init_true == before.report.final_state.true & set(task.atoms)
@@ -81,7 +81,7 @@ def test_a_goal_of_one_group_is_left_to_the_complete_search() -> None:
     task = _task("nog-modified", "modified/nog/n03-t1")
     assert isinstance(task.goal, ir.And)
     one = replace(task, goal=task.goal.items[0])
-    assert run_agenda(one, lambda part, limit: None, lambda: None) == []
+    assert run_agenda(one, lambda part, limit: None, lambda: None) == ([], None)
 
 
 def test_stages_are_joined_in_time_and_irrational_states_stop_the_agenda() -> None:
