@@ -83,28 +83,31 @@ def plan_task(
     whole task, the cone of influence only what reaches the goal: when a part the cone
     dropped (a process that chatters or an event that livelocks off the goal's path)
     made the validator reject every model, the search starts again with all of it."""
-    began = time.time()
+    deadline = None if time_limit is None else time.time() + time_limit
     share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
     search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage)
     if config.goal_agenda and target_of(optimize, task) is None and emit_dir is None:
-        reached = _plan_agenda(task, config, search, time_limit)
+        reached = _plan_agenda(task, config, search, deadline)
         if reached is not None:
             return reached
-        if time_limit is not None:  # the complete search, in the time left
-            time_limit = max(0.0, time_limit - (time.time() - began))
-    try:
-        return _plan_task(task, config, search, time_limit)
+    try:  # the complete search, in the time left
+        return _plan_task(task, config, search, _time_left(deadline))
     except RejectedModel as exc:
         if not exc.cone_dropped:
             raise
-        left = None if time_limit is None else max(0.0, time_limit - (time.time() - began))
+        left = _time_left(deadline)
         out = _plan_task(task, replace(config, cone_of_influence=False), search, left)
         out.cone_rejected = len(exc.rejected)
         return out
 
 
+def _time_left(deadline: float | None) -> float | None:
+    """Seconds to ``deadline`` (``time.time()``, none left: 0), or None without one."""
+    return None if deadline is None else max(0.0, deadline - time.time())
+
+
 def _plan_agenda(
-    task: ir.Task, config: EncodingConfig, search: Search, time_limit: float | None
+    task: ir.Task, config: EncodingConfig, search: Search, deadline: float | None
 ) -> Outcome | None:
     """The goal agenda's plan (:mod:`agenda`), validated and trimmed; None if it fails."""
     began = time.time()
@@ -112,9 +115,6 @@ def _plan_agenda(
     each = replace(config, goal_agenda=False, trim_plan=False, wait_points=waits)
     b = search.bounds
     cap = range(b.start, min(b.stop, config.agenda_bound + 1), b.step)
-
-    def left() -> float | None:
-        return None if time_limit is None else max(0.0, time_limit - (time.time() - began))
 
     searches = [0]
 
@@ -132,7 +132,7 @@ def _plan_agenda(
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))
 
-    stages, plan = run_agenda(task, stage, left)
+    stages, plan = run_agenda(task, stage, lambda: _time_left(deadline))
     if plan is None or (report := validate(task, plan)).failure is not None:
         return None
     out = Outcome("plan", sum(s.bound or 0 for s in stages), plan, report)
@@ -143,7 +143,6 @@ def _plan_agenda(
     out.reason = f"goal agenda: {len(stages)} searches"
     if config.trim_plan:
         start = time.perf_counter()
-        deadline = None if time_limit is None else began + time_limit
         # the searches were small and their plans short: a short trimming pass only
         until = min(short_deadline(deadline, time.time() - began), time.time() + AGENDA_TRIM_S)
         out.plan, out.report = trim_plan(task, out.plan, out.report, until)
