@@ -14,7 +14,7 @@ effects that cannot be reconciled (two different ``assign`` values, or an
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 from math import isqrt
@@ -93,19 +93,36 @@ def holds(cond: ir.Condition, state: State) -> bool:
     return holds_with(cond, state, lambda c: exact_sign(value(c.expr, state)))
 
 
-def exact_signs(state: State) -> Callable[[ir.Compare], int]:
+class ExactSigns:
     """``sign_of(compare)`` exactly in ``state``, each expression evaluated once (the
     preconditions of a ground task share most of their comparisons: one per link and
-    threshold, read by dozens of processes)."""
-    memo: dict[Poly, int] = {}
+    threshold, read by dozens of processes). ``zeros`` counts the answers 0: a condition
+    whose reading met none has the same truth just after now, whatever the motion (a
+    non-zero comparison keeps its sign for a while), so only the others need the flow."""
 
-    def sign_of(cmp: ir.Compare) -> int:
-        found = memo.get(cmp.expr)
+    def __init__(self, state: State) -> None:
+        self.state = state
+        self.memo: dict[Poly, int] = {}
+        self.zeros = 0
+
+    def __call__(self, cmp: ir.Compare) -> int:
+        found = self.memo.get(cmp.expr)
         if found is None:
-            found = memo[cmp.expr] = exact_sign(value(cmp.expr, state))
+            found = self.memo[cmp.expr] = exact_sign(value(cmp.expr, self.state))
+        if found == 0:
+            self.zeros += 1
         return found
 
-    return sign_of
+    def holds(self, cond: ir.Condition) -> tuple[bool, bool]:
+        """The exact truth of ``cond`` and whether its reading met a comparison at 0."""
+        before = self.zeros
+        truth = holds_with(cond, self.state, self)
+        return truth, self.zeros > before
+
+
+def exact_signs(state: State) -> ExactSigns:
+    """The exact signs of comparisons in ``state`` (see :class:`ExactSigns`)."""
+    return ExactSigns(state)
 
 
 def holds_with(cond: ir.Condition, state: State, sign_of: Any) -> bool:

@@ -112,11 +112,26 @@ def check_reads(rates: Rates, values: Mapping[str, Num]) -> None:
             get(name)
 
 
+_SERIES: dict[tuple[tuple[str, Poly], ...], list[tuple[str, list[Poly]]]] = {}
+_SERIES_SIZE = 4096
+
+
+def _series_of(rates: Rates) -> list[tuple[str, list[Poly]]]:
+    """Every moving fluent's Lie series under ``rates``, computed once per set of rates
+    (a simulation meets the same few sets of active processes at every step)."""
+    key = tuple(sorted(rates.items()))
+    found = _SERIES.get(key)
+    if found is None:
+        if len(_SERIES) >= _SERIES_SIZE:
+            _SERIES.clear()
+        found = _SERIES[key] = [(f, lie_series(f, rates)) for f, _ in key]
+    return found
+
+
 def trajectories(rates: Rates, values: Mapping[str, Num]) -> dict[str, UPoly]:
     """Each moving fluent's value as a polynomial in the elapsed time ``tau``."""
     out: dict[str, UPoly] = {}
-    for fluent in sorted(rates):
-        series = lie_series(fluent, rates)
+    for fluent, series in _series_of(rates):
         coeffs = [
             normalize(term.evaluate(_lookup(values)) / factorial(k))
             for k, term in enumerate(series)

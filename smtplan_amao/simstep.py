@@ -15,8 +15,9 @@ from fractions import Fraction
 from typing import Any
 
 from . import ir
-from .evaluate import State, compares_in, exact_signs, holds_with
+from .evaluate import ExactSigns, State, compares_in, exact_signs, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, check_reads, trajectories
+from .gates import open_ops
 from .poly import Poly
 from .roots import Num, compare, exact_sign, normalize, roots_in
 
@@ -81,22 +82,21 @@ def enabled_events(
     events: Sequence[ir.GroundEvent],
     state: State,
     dyn: Dynamics,
-    signs: tuple[Callable[[ir.Compare], int], Callable[[ir.Compare], int] | None] | None = None,
+    signs: tuple[ExactSigns, Callable[[ir.Compare], int] | None] | None = None,
 ) -> list[ir.GroundEvent]:
     """The events enabled at ``state`` (one shared trajectory for all of them); ``signs``:
     the exact and right-limit signs there, if the caller has them already."""
     exact, sign_of = signs or _signs(state, dyn)
-    return [
-        e
-        for e in events
-        if holds_with(e.precondition, state, exact)
-        or (sign_of is not None and holds_with(e.precondition, state, sign_of))
-    ]
+    found = []
+    for e in events:
+        now, at_zero = exact.holds(e.precondition)
+        # only a reading that met a comparison at zero can differ just after now
+        if now or (at_zero and sign_of is not None and holds_with(e.precondition, state, sign_of)):
+            found.append(e)
+    return found
 
 
-def _signs(
-    state: State, dyn: Dynamics
-) -> tuple[Callable[[ir.Compare], int], Callable[[ir.Compare], int] | None]:
+def _signs(state: State, dyn: Dynamics) -> tuple[ExactSigns, Callable[[ir.Compare], int] | None]:
     exact = exact_signs(state)
     return exact, right_signs(state, dyn.rates, exact) if dyn.rates else None
 
@@ -104,21 +104,44 @@ def _signs(
 def settle(task: ir.Task, state: State) -> Dynamics | None:
     """The fixpoint of process activity at ``state``; None if it does not settle."""
     exact = exact_signs(state)
-    active = tuple(p.name for p in task.processes if holds_with(p.precondition, state, exact))
+    gated = open_ops(task.processes, state.true)  # the others are off whatever the motion
+    readings = [(p, *exact.holds(p.precondition)) for p in gated]
+    active = tuple(p.name for p, now, _ in readings if now)
+    # a process whose reading met no comparison at zero has that truth under any motion
+    doubtful = any(at_zero for _, _, at_zero in readings)
     for _ in range(MAX_SETTLE):
         rates = rates_of(task, active)
         sign_of = right_signs(state, rates, exact)
-        now = tuple(p.name for p in task.processes if holds_with(p.precondition, state, sign_of))
+        if not doubtful:
+            return Dynamics(active, rates)
+        now = tuple(
+            p.name
+            for p, truth, at_zero in readings
+            if (holds_with(p.precondition, state, sign_of) if at_zero else truth)
+        )
         if now == active:
             return Dynamics(active, rates)
         active = now
     return None
 
 
+_RATES: dict[tuple[int, tuple[str, ...]], tuple[Any, Rates]] = {}
+_RATES_SIZE = 4096
+
+
 def rates_of(task: ir.Task, active: Sequence[str]) -> Rates:
-    """The summed rates of the processes named ``active``."""
+    """The summed rates of the processes named ``active`` (one dict per set of active
+    processes of a task, shared: never changed by its readers)."""
+    key = (id(task.processes), tuple(active))
+    found = _RATES.get(key)
+    if found is not None and found[0] is task.processes:
+        return found[1]
     names = set(active)
-    return active_rates(p for p in task.processes if p.name in names)
+    rates = active_rates(p for p in task.processes if p.name in names)
+    if len(_RATES) >= _RATES_SIZE:
+        _RATES.clear()
+    _RATES[key] = (task.processes, rates)
+    return rates
 
 
 def next_change(
@@ -184,8 +207,8 @@ def _candidates(
 ) -> list[tuple[Num, set[Poly]]]:
     """Roots of the comparisons that can still matter (Boolean part undecided), each
     with the comparisons' expressions that vanish there."""
-    conditions = [e.precondition for e in task.events] + [p.precondition for p in task.processes]
-    live = [cond for cond in conditions if maybe(cond, state) is None]
+    gated = [*open_ops(task.events, state.true), *open_ops(task.processes, state.true)]
+    live = [op.precondition for op in gated if maybe(op.precondition, state) is None]
     exprs = {c.expr for cond in live for c in compares_in(cond)}
     moving = set(traj)
     found: list[tuple[Num, Poly]] = []
@@ -214,13 +237,14 @@ def _sort_distinct(found: list[tuple[Num, Poly]]) -> list[tuple[Num, set[Poly]]]
 
 
 def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
-    events = [e for e in task.events if maybe(e.precondition, state) is None]
+    events = [e for e in open_ops(task.events, state.true) if maybe(e.precondition, state) is None]
     signs = _signs(state, dyn)  # one trajectory and one memo for events and processes
     if enabled_events(events, state, dyn, signs):
         return True
     sign_of = signs[1] or right_signs(state, dyn.rates, signs[0])  # (rates: always, here)
     active = set(dyn.active)
-    procs = [p for p in task.processes if maybe(p.precondition, state) is None]
+    gated = open_ops(task.processes, state.true)
+    procs = [p for p in gated if maybe(p.precondition, state) is None]
     return any((p.name in active) != holds_with(p.precondition, state, sign_of) for p in procs)
 
 

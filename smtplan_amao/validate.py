@@ -78,6 +78,7 @@ from .evaluate import (
     show_condition,
 )
 from .flows import advance, trajectories
+from .gates import open_ops
 from .plan import Plan, PlanStep
 from .plan_durative import durative_names, unfold
 from .roots import Num, compare, normalize
@@ -147,7 +148,6 @@ class _Run:
         """Events to a fixpoint; invariants only in the ``final`` cascade of an instant
         (after its last action: the motion that follows the instant decides them)."""
         previous: set[str] = set()
-        events = [e for e in self.task.events if final or not e.invariant]
         for _ in range(self.max_cascade):
             self.dyn = settle(self.task, self.state) or self._chatter()
             procs = [p for p in self.task.processes if p.name in self.dyn.active and p.effects]
@@ -155,6 +155,8 @@ class _Run:
             if after != self.state:
                 self.state = after
                 continue
+            gated = open_ops(self.task.events, self.state.true)
+            events = [e for e in gated if final or not e.invariant]
             fired = enabled_events(events, self.state, self.dyn)
             if not fired:
                 return
