@@ -67,6 +67,7 @@ class Z3Backend:
         self.reason = ""  # why the last check was unknown
         self.true = z3.BoolVal(True, self.ctx)
         self.false = z3.BoolVal(False, self.ctx)
+        self._nums: dict[Fraction, Term] = {}  # the encoding reads a few constants often
 
     def _new_solver(self) -> z3.Solver:
         """With ``preprocess``, a solver that first simplifies, propagates values and
@@ -104,8 +105,12 @@ class Z3Backend:
         return z3.ToReal(z3.Int(name, self.ctx))
 
     def num(self, value: Fraction | int) -> Term:
-        value = Fraction(value)
-        return z3.RealVal(f"{value.numerator}/{value.denominator}", self.ctx)
+        found = self._nums.get(value)
+        if found is None:
+            exact = Fraction(value)
+            found = z3.RealVal(f"{exact.numerator}/{exact.denominator}", self.ctx)
+            self._nums[exact] = found
+        return found
 
     # Terms are built through z3's C API: the Python operators re-check and coerce
     # every argument, which was most of the encoding time on 12-link problems.

@@ -22,8 +22,9 @@ from .encode_happening import HappeningEncoder
 from .encode_terms import smt_name
 from .errors import InternalError, UnsupportedFeature
 from .plan import Plan, PlanStep
+from .trace import Checkpoint
 from .validate import ValidationReport, validate
-from .validate_prefix import prefix_checkpoint
+from .validate_prefix import checkpoint_before, prefix_checkpoint
 
 DENOMINATORS = (1000, 10**6, 10**9, 10**12)
 GRID_TIMEOUT = 60.0
@@ -260,7 +261,7 @@ def tidy_times(
     times = [s.time for s in plan.steps] + [plan.end()]
     if all(_decimal(t) for t in times):
         return plan, report
-    return _rounded(task, plan, gap, empty, deadline) or (plan, report)
+    return _rounded(task, plan, gap, empty, deadline, report) or (plan, report)
 
 
 def _rounded(
@@ -269,10 +270,12 @@ def _rounded(
     gap: Fraction,
     empty: ValidationReport | None = None,
     deadline: float | None = None,
+    report: ValidationReport | None = None,
 ) -> tuple[Plan, ValidationReport] | None:
     """The first rounding of the plan's times (1/1000, 1/10^6, 1/10^9; nearest, up, down)
     that the validator accepts, its steps ``gap`` apart; None if none does (or none
-    before ``deadline``)."""
+    before ``deadline``). With the plan's ``report``, each rounding is simulated from
+    the plan's last checkpoint before its first changed time."""
     for den in DENOMINATORS[:3]:
         for mode in ("near", "up", "down"):
             if deadline is not None and time.time() > deadline:
@@ -284,10 +287,25 @@ def _rounded(
             candidate = Plan(steps=steps, end_time=max([end, *(s.time for s in steps)]))
             if not candidate.separated(gap):
                 continue
-            verdict = _validate(task, candidate, empty)
+            later = None if report is None else _unchanged_until(report, plan, candidate)
+            resume = later or prefix_checkpoint(task, empty, candidate)
+            verdict = validate(task, candidate, resume=resume)
             if verdict.valid:
                 return candidate, verdict
     return None
+
+
+def _unchanged_until(report: ValidationReport, plan: Plan, rounded: Plan) -> Checkpoint | None:
+    """The checkpoint of ``plan``'s run from which ``rounded`` (the same steps, some
+    times changed) can be simulated: the last before its first changed time."""
+    moved = [
+        min(a.time, b.time)
+        for a, b in zip(plan.steps, rounded.steps, strict=True)
+        if a.time != b.time
+    ]
+    if not moved:
+        return None  # only the end time changed: cheap from the start's checkpoint too
+    return checkpoint_before(report, rounded, min(moved))
 
 
 def _round_time(t: Fraction, den: int, mode: str) -> Fraction:

@@ -14,10 +14,10 @@ from collections.abc import Iterator
 
 from . import ir
 from .plan import Plan, PlanStep
-from .roots import Num, compare
+from .roots import compare
 from .timebox import Expired, timebox
-from .trace import Checkpoint
 from .validate import ValidationReport, validate
+from .validate_prefix import checkpoint_before
 
 MAX_STEPS = 60  # beyond this, the quadratic worst case costs more than it saves
 BUDGET_S = 10.0  # a tidier plan is not worth more than this (MCUA validations are slow)
@@ -42,20 +42,6 @@ def _candidates(steps: list[PlanStep]) -> Iterator[tuple[int, ...]]:
                 break
 
 
-def _checkpoint(report: ValidationReport, shorter: Plan, first: Num) -> Checkpoint | None:
-    """The last checkpoint of the plan's run before ``first``, the earliest time of a
-    dropped step, or at it if ``shorter`` keeps a step there: the shorter plan is the
-    same up to there, so its simulation starts there (the run to the first action,
-    often a long settling under gravity, is not done again)."""
-    kept = any(compare(s.time, first) == 0 for s in shorter.steps)
-    points = [
-        p
-        for p in report.checkpoints
-        if compare(p.instant, first) < 0 or (kept and compare(p.instant, first) == 0)
-    ]
-    return points[-1] if points else None
-
-
 def trim_plan(
     task: ir.Task,
     plan: Plan,
@@ -77,7 +63,7 @@ def trim_plan(
                 return plan, report
             steps = [s for k, s in enumerate(plan.steps) if k not in drop]
             shorter = Plan(steps=steps, end_time=plan.end(), source=plan.source)
-            resume = _checkpoint(report, shorter, min(plan.steps[k].time for k in drop))
+            resume = checkpoint_before(report, shorter, min(plan.steps[k].time for k in drop))
             try:  # one exact validation can outlast the budget (MCUA, irrational times)
                 with timebox(deadline - time.time()):
                     verdict = validate(task, shorter, resume=resume)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from . import ir
 from .plan import Plan
-from .roots import compare
+from .roots import Num, compare
 from .simstep import Dynamics, rates_of
 from .trace import Checkpoint, ValidationReport
 from .validate import MAX_CASCADE, MAX_HAPPENINGS, _Run, _snapshot, _Stop
@@ -47,3 +47,18 @@ def prefix_checkpoint(
         return None
     run.mark(first)
     return run.checkpoints[-1]
+
+
+def checkpoint_before(report: ValidationReport, plan: Plan, first: Num) -> Checkpoint | None:
+    """The last checkpoint of ``report``'s run before ``first``, or at it if ``plan``
+    has a step there: ``plan`` has the steps of the report's plan before ``first`` (a
+    step dropped there, or times changed from there on), so its simulation starts at
+    that checkpoint (the run before it, often a long settling under gravity, is not
+    done again)."""
+    kept = any(compare(s.time, first) == 0 for s in plan.steps)
+    points = [
+        p
+        for p in report.checkpoints
+        if compare(p.instant, first) < 0 or (kept and compare(p.instant, first) == 0)
+    ]
+    return points[-1] if points else None

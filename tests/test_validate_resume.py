@@ -10,9 +10,8 @@ import pytest
 from smtplan_amao.encode_wait import empty_run
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import Plan, PlanStep, read_plan
-from smtplan_amao.plan_trim import _checkpoint
 from smtplan_amao.validate import validate
-from smtplan_amao.validate_prefix import prefix_checkpoint
+from smtplan_amao.validate_prefix import checkpoint_before, prefix_checkpoint
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = [  # gravity settles for minutes before the first action: many happenings before it
@@ -36,7 +35,7 @@ def test_every_shorter_plan_resumed_is_simulated_as_from_the_start(domain, probl
     assert report.valid and report.checkpoints
     for k, step in enumerate(plan.steps):
         shorter = Plan(steps=plan.steps[:k] + plan.steps[k + 1 :], end_time=plan.end())
-        point = _checkpoint(report, shorter, step.time)
+        point = checkpoint_before(report, shorter, step.time)
         assert point is None or point.instant <= step.time
         resumed = validate(task, shorter, resume=point)
         assert _summary(resumed) == _summary(validate(task, shorter))
@@ -103,3 +102,23 @@ def test_trimming_keeps_the_checkpoints_before_a_removal(monkeypatch) -> None:
     for shorter, resume in calls:  # from the start only when the first step is dropped
         assert resume is not None or all(s.time != first for s in shorter.steps)
     assert _summary(trimmed_report) == _summary(validate(task, trimmed))
+
+
+@pytest.mark.parametrize(("domain", "problem", "witness"), CASES)
+def test_a_rounding_resumed_is_simulated_as_from_the_start(domain, problem, witness):
+    from smtplan_amao.decode import _unchanged_until
+
+    task = load_task(ROOT / domain, ROOT / f"instances/problems/{problem}.pddl")
+    plan = read_plan(ROOT / f"instances/witnesses/{witness}.plan")
+    report = validate(task, plan)
+    nudge = Fraction(1, 10**7)
+    for k in range(1, len(plan.steps)):  # the steps from k on 1e-7 later
+        steps = [
+            s if j < k else PlanStep(s.time + nudge, s.action, s.duration)
+            for j, s in enumerate(plan.steps)
+        ]
+        moved = Plan(steps=steps, end_time=plan.end() + nudge)
+        point = _unchanged_until(report, plan, moved)
+        assert point is None or point.instant < plan.steps[k].time
+        resumed = validate(task, moved, resume=point)
+        assert _summary(resumed) == _summary(validate(task, moved))
