@@ -20,9 +20,11 @@ from __future__ import annotations
 import math
 import os
 import resource
+import select
 import signal
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -110,6 +112,7 @@ class _Watched:
 
 def _watch(pid: int, limits: Limits, start: float) -> tuple[int, resource.struct_rusage, _Watched]:
     watched, pause = _Watched(), 0.01
+    exited = _exit_signal(pid)
     try:
         while True:
             done, status, usage = os.wait4(pid, os.WNOHANG)
@@ -125,12 +128,35 @@ def _watch(pid: int, limits: Limits, start: float) -> tuple[int, resource.struct
                 _kill_group(pid)
                 _, status, usage = os.wait4(pid, 0)
                 return status, usage, watched
-            time.sleep(pause)
+            exited(pause)
             pause = min(0.2, pause * 1.5)
     except BaseException:  # the study is interrupted (Ctrl-C, SIGTERM): the planner too
         _kill_group(pid)
         os.wait4(pid, 0)
         raise
+    finally:
+        exited(None)
+
+
+def _exit_signal(pid: int) -> Callable[[float | None], None]:
+    """``wait(seconds)``: sleep that long or until ``pid`` exits (a Linux pidfd), so the
+    wall time is read when the planner ends, not at the next memory sample (up to
+    0.2 s later); ``wait(None)`` releases the descriptor."""
+    try:
+        fd = os.pidfd_open(pid)
+    except (AttributeError, OSError):  # not Linux, or an old kernel: plain sleeps
+        return lambda seconds: None if seconds is None else time.sleep(seconds)
+
+    def wait(seconds: float | None) -> None:
+        nonlocal fd
+        if seconds is None:
+            if fd >= 0:
+                os.close(fd)
+                fd = -1
+        elif fd >= 0:
+            select.select([fd], [], [], seconds)
+
+    return wait
 
 
 def tree_rss_mb(pid: int) -> float:

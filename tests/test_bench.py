@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import shutil
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -467,3 +468,19 @@ def _cmdline(pid: int) -> bytes:
         return Path(f"/proc/{pid}/cmdline").read_bytes()
     except OSError:
         return b""
+
+
+def test_the_watchdog_wakes_when_the_planner_exits() -> None:
+    """The wall time is read at the planner's exit, not at the next memory sample."""
+    import subprocess
+
+    from smtplan_amao.bench_spawn import _exit_signal
+
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    wait = _exit_signal(proc.pid)
+    began = time.monotonic()
+    wait(30.0)  # a sleep of 30 s unless the exit wakes it
+    assert time.monotonic() - began < 10.0
+    proc.wait()
+    wait(None)
+    wait(None)  # released once, then a no-op
