@@ -158,6 +158,15 @@ class Conditions:
         return state.memo[key]
 
     def compare(self, c: ir.Compare, state: SymState, motion: Motion | None) -> Term:
+        # one comparison is read by many preconditions (a link's angle against a
+        # threshold, by every process of that link): its term is built once per state
+        key = ("cmp", c.op, c.expr, (motion.serial, motion.drop) if motion else 0)
+        found = state.memo.get(key)
+        if found is None:
+            found = state.memo[key] = self._compare(c, state, motion)
+        return found
+
+    def _compare(self, c: ir.Compare, state: SymState, motion: Motion | None) -> Term:
         b = self.b
         zero = b.num(0)
         if motion is None:
