@@ -14,7 +14,7 @@ effects that cannot be reconciled (two different ``assign`` values, or an
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 from math import isqrt
@@ -127,18 +127,58 @@ def exact_signs(state: State) -> ExactSigns:
 
 def holds_with(cond: ir.Condition, state: State, sign_of: Any) -> bool:
     """Truth of ``cond`` where ``sign_of(compare)`` gives each comparison's sign."""
+    return _compiled(cond)(state.true, sign_of)
+
+
+Test = Callable[[frozenset[str], Any], bool]  # (true atoms, sign_of) -> truth
+_COMPILED: dict[int, tuple[ir.Condition, Test]] = {}  # id -> (the condition, kept alive)
+_COMPILED_SIZE = 1 << 16
+_SIGN_TESTS: dict[str, Callable[[int], bool]] = {
+    "<": lambda s: s < 0,
+    "<=": lambda s: s <= 0,
+    "=": lambda s: s == 0,
+    ">=": lambda s: s >= 0,
+    ">": lambda s: s > 0,
+    "!=": lambda s: s != 0,
+}
+
+
+def _compiled(cond: ir.Condition) -> Test:
+    """``cond`` as a closure, built once per condition object (the simulator asks the
+    same preconditions at every cascade level: no dispatch on the tree each time)."""
+    found = _COMPILED.get(id(cond))
+    if found is not None and found[0] is cond:
+        return found[1]
+    test = _compile(cond)
+    if len(_COMPILED) >= _COMPILED_SIZE:
+        _COMPILED.clear()
+    _COMPILED[id(cond)] = (cond, test)
+    return test
+
+
+def _compile(cond: ir.Condition) -> Test:
     if isinstance(cond, ir.Truth):
-        return cond.value
+        value = cond.value
+        return lambda true, sign_of: value
     if isinstance(cond, ir.Atom):
-        return cond.name in state.true
+        name = cond.name
+        return lambda true, sign_of: name in true
     if isinstance(cond, ir.Compare):
-        return compare_holds(cond.op, sign_of(cond))
+        compare, sign_test = cond, _SIGN_TESTS[cond.op]
+        return lambda true, sign_of: sign_test(sign_of(compare))
     if isinstance(cond, ir.Not):
-        return not holds_with(cond.item, state, sign_of)
-    if isinstance(cond, ir.And):
-        return all(holds_with(c, state, sign_of) for c in cond.items)
-    if isinstance(cond, ir.Or):
-        return any(holds_with(c, state, sign_of) for c in cond.items)
+        inner = _compiled(cond.item)
+        return lambda true, sign_of: not inner(true, sign_of)
+    if isinstance(cond, (ir.And, ir.Or)):
+        parts, decisive = tuple(_compiled(c) for c in cond.items), isinstance(cond, ir.Or)
+
+        def junction(true: frozenset[str], sign_of: Any) -> bool:
+            for part in parts:  # left to right, stopping as soon as the value is known
+                if part(true, sign_of) is decisive:
+                    return decisive
+            return not decisive
+
+        return junction
     raise TypeError(f"not a condition: {cond!r}")
 
 

@@ -149,9 +149,42 @@ def _lookup(values: Mapping[str, Num]) -> Any:
     return get
 
 
+_LINEAR: dict[Poly, tuple[Fraction, tuple[tuple[str, Fraction], ...]] | None] = {}
+
+
+def _linear(poly: Poly) -> tuple[Fraction, tuple[tuple[str, Fraction], ...]] | None:
+    """``(b, ((x, a), ...))`` when ``poly`` is ``b + sum a * x``, else None (memoised:
+    the simulator follows the same thresholds along every interval)."""
+    if poly in _LINEAR:
+        return _LINEAR[poly]
+    if len(_LINEAR) >= _SERIES_SIZE:
+        _LINEAR.clear()
+    const, pairs = Fraction(0), []
+    for mono, c in poly.terms.items():
+        if not mono:
+            const = c
+        elif len(mono) == 1 and mono[0][1] == 1 and type(mono[0][0]) is str:  # not 1/d
+            pairs.append((mono[0][0], c))
+        else:
+            _LINEAR[poly] = None
+            return None
+    found = _LINEAR[poly] = (const, tuple(pairs))
+    return found
+
+
 def along(poly: Poly, traj: Mapping[str, UPoly], values: Mapping[str, Num]) -> UPoly:
     """``poly`` evaluated along the trajectories, as a polynomial in ``tau``."""
     fixed = _lookup(values)
+    linear = _linear(poly)
+    if linear is not None:  # the common case, a threshold: coefficient by coefficient
+        const, pairs = linear
+        coeffs: list[Any] = [const]
+        for name, a in pairs:
+            path = traj[name].coeffs if name in traj else [fixed(name)]
+            coeffs.extend(Fraction(0) for _ in range(len(path) - len(coeffs)))
+            for k, x in enumerate(path):
+                coeffs[k] = coeffs[k] + a * x
+        return UPoly(coeffs)
 
     def lookup(name: str) -> Any:
         return traj[name] if name in traj else fixed(name)

@@ -106,3 +106,42 @@ def test_show_and_failing_part():
 def test_state_json_and_hash():
     assert S.to_json() == {"true": ["(p)"], "values": {"(a)": "3", "(b)": "1/2"}}
     assert hash(S) == hash(State(frozenset({"(p)"}), {B: F(1, 2), A: F(3)}))
+
+
+def test_compiled_conditions_are_read_as_the_tree_says() -> None:
+    import random
+
+    from smtplan_amao.evaluate import State, holds_with
+
+    rng = random.Random(11)
+    atoms = [ir.Atom(a) for a in "abc"]
+    compares = [ir.Compare(op, Poly.var("x")) for op in ("<", "<=", "=", ">=", ">", "!=")]
+
+    def tree(depth: int) -> ir.Condition:
+        if depth == 0 or rng.random() < 0.3:
+            return rng.choice([*atoms, *compares, ir.TRUE, ir.FALSE])
+        kind = rng.choice(["not", "and", "or"])
+        if kind == "not":
+            return ir.Not(tree(depth - 1))
+        items = tuple(tree(depth - 1) for _ in range(rng.randint(1, 3)))
+        return ir.And(items) if kind == "and" else ir.Or(items)
+
+    def plain(cond: ir.Condition, true: frozenset[str], sign: int) -> bool:
+        if isinstance(cond, ir.Truth):
+            return cond.value
+        if isinstance(cond, ir.Atom):
+            return cond.name in true
+        if isinstance(cond, ir.Compare):
+            return {"<": sign < 0, "<=": sign <= 0, "=": sign == 0, ">=": sign >= 0,
+                    ">": sign > 0, "!=": sign != 0}[cond.op]  # fmt: skip
+        if isinstance(cond, ir.Not):
+            return not plain(cond.item, true, sign)
+        parts = [plain(c, true, sign) for c in cond.items]
+        return all(parts) if isinstance(cond, ir.And) else any(parts)
+
+    for _ in range(300):
+        cond = tree(4)
+        true = frozenset(a for a in "abc" if rng.random() < 0.5)
+        sign = rng.choice([-1, 0, 1])
+        state = State(true, {})
+        assert holds_with(cond, state, lambda c, s=sign: s) == plain(cond, true, sign)

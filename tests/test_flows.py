@@ -60,3 +60,24 @@ def test_along_and_advance():
     height = along(Poly.var(X) - 3, traj, {X: F(0), V: F(4)})
     assert height.coeffs == [F(-3), F(4), F(-1)]
     assert advance(traj, {X: F(0), V: F(4), A: F(9)}, F(1)) == {X: F(3), V: F(2), A: F(9)}
+
+
+def test_a_linear_threshold_along_the_motion_is_the_general_evaluation() -> None:
+    import random
+    from fractions import Fraction as F
+
+    from smtplan_amao.flows import UPoly, _linear, along
+    from smtplan_amao.poly import Poly
+
+    rng = random.Random(5)
+    traj = {"x": UPoly([F(3), F(-1, 2)]), "y": UPoly([F(1), F(2), F(1, 3)])}
+    values = {"x": F(3), "y": F(1), "z": F(7, 2)}
+    for _ in range(50):
+        names = rng.sample(["x", "y", "z"], rng.randint(1, 3))
+        poly = Poly.const(F(rng.randint(-9, 9), rng.randint(1, 4)))
+        for name in names:
+            poly = poly + Poly.var(name) * F(rng.randint(-5, 5), rng.randint(1, 3))
+        assert _linear(poly) is not None or not poly.terms
+        general = UPoly.lift(poly.evaluate(lambda n: traj[n] if n in traj else values[n]))
+        assert along(poly, traj, values).coeffs == general.coeffs
+    assert _linear(Poly.var("x") * Poly.var("y")) is None
