@@ -8,8 +8,9 @@ fluent or atom, and searches for the first group, then from the state that plan 
 for the first two groups, and so on; every search starts from the exact state the
 validator reached at the end of the plan so far (the state of a PDDL+ world decides its
 future), with its own waiting points, and asks for every group reached so far. The
-searches are small (a few happenings each), the plan is their concatenation, validated
-as a whole on the task as written.
+searches are small (a few happenings each), each plan is trimmed on its search's task
+(the caller's ``stage``) before the next search starts from its end, and the plan is
+their concatenation, validated as a whole on the task as written.
 
 Order: a group written by fewer operators first (the goal on a link that fewer joints
 move is reached first, and the later rotations of the joints below it leave it alone);

@@ -34,7 +34,7 @@ from .plan_optimize import (
 from .plan_trim import trim_plan
 from .validate import ValidationReport, validate
 
-AGENDA_TRIM_S = 1.0  # the longest trimming (and tidying) pass after a goal agenda
+AGENDA_TRIM_S = 1.0  # the longest trimming of a goal agenda's search, and tidying after it
 
 STATUS_CODES = {
     "plan": ExitCode.OK,
@@ -109,8 +109,8 @@ def _time_left(deadline: float | None) -> float | None:
 def _plan_agenda(
     task: ir.Task, config: EncodingConfig, search: Search, deadline: float | None
 ) -> Outcome | None:
-    """The goal agenda's plan (:mod:`agenda`), validated and trimmed; None if it fails."""
-    began = time.time()
+    """The goal agenda's plan (:mod:`agenda`), each search's part trimmed, the whole
+    validated and tidied; None if it fails."""
     waits = min(config.wait_points, config.agenda_wait_points)
     each = replace(config, goal_agenda=False, trim_plan=False, wait_points=waits)
     b = search.bounds
@@ -125,12 +125,22 @@ def _plan_agenda(
 
     def stage(part: ir.Task, limit: float | None) -> Outcome:
         searches[0] += 1
+        began_stage = time.time()
         try:
-            return plan_task(
+            out = plan_task(
                 part, each, search.backend, cap, limit, None, False, labelled, search.measure, True
             )
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))
+        if config.trim_plan and out.plan is not None and out.report is not None:
+            # trimmed here, on the search's own task: its plan is short and its run
+            # covers only its part of the time (the whole plan's validations are long)
+            start = time.perf_counter()
+            spent = time.time() - began_stage
+            until = min(short_deadline(deadline, spent), time.time() + AGENDA_TRIM_S)
+            out.plan, out.report = trim_plan(part, out.plan, out.report, until)
+            out.timings["trim"] = time.perf_counter() - start
+        return out
 
     stages, plan = run_agenda(task, stage, lambda: _time_left(deadline))
     if plan is None or (report := validate(task, plan)).failure is not None:
@@ -141,12 +151,6 @@ def _plan_agenda(
         for phase, seconds in s.timings.items():
             out.timings[phase] = out.timings.get(phase, 0.0) + seconds
     out.reason = f"goal agenda: {len(stages)} searches"
-    if config.trim_plan:
-        start = time.perf_counter()
-        # the searches were small and their plans short: a short trimming pass only
-        until = min(short_deadline(deadline, time.time() - began), time.time() + AGENDA_TRIM_S)
-        out.plan, out.report = trim_plan(task, out.plan, out.report, until)
-        out.timings["trim"] = time.perf_counter() - start
     start = time.perf_counter()  # the searches' times were left as the models gave them
     until = time.time() + AGENDA_TRIM_S
     out.plan, out.report = tidy_times(task, out.plan, out.report, deadline=until)

@@ -123,3 +123,14 @@ def test_the_json_names_the_search_of_every_bound(capsys: pytest.CaptureFixture[
     assert searches == sorted(searches) and searches[0] == 1 and searches[-1] > 1
     assert all(b["variables"] > 0 for b in data["bounds"])  # sizes as for the default
     assert data["reason"].startswith("goal agenda")
+
+
+def test_each_search_is_trimmed_on_its_own_task() -> None:
+    """A search's plan may leave a rotation running or stop and start it again; trimmed
+    before the next search starts, the whole plan is shorter and still validates."""
+    task = _task("nog-modified", "modified/nog/n04-t3")
+    plain = plan_task(task, replace(AGENDA, trim_plan=False), bounds=range(31))
+    trimmed = plan_task(task, AGENDA, bounds=range(31))
+    assert plain.reason.startswith("goal agenda") and trimmed.reason.startswith("goal agenda")
+    assert len(trimmed.plan.steps) < len(plain.plan.steps)
+    assert validate(task, trimmed.plan).valid and "trim" in trimmed.timings
