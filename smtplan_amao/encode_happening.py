@@ -67,7 +67,7 @@ class HappeningEncoder:
         # encoder built again for the same task is given those of the first one
         began = time.perf_counter()
         if waits is None:  # the empty plan's run also starts the plans' validations
-            empty = empty_run(task, config.wait_points)
+            empty = empty_run(task, config.wait_points, budget_s=config.wait_budget_s)
             waits = waiting_points(task, config.wait_points, empty)
         self.waits, self.empty = waits, empty
         self.wait_s = time.perf_counter() - began

@@ -38,16 +38,19 @@ Term = Any
 HORIZON = Fraction(10**9)  # far beyond any AMAO plan; no happening is simulated after it
 GRID = Fraction(1, 1000)  # an irrational instant of rest is offered rounded up to this
 BUDGET_S = 5.0  # the simulation stops at its first happening after this (slow exact roots)
+# (``wait_budget_s``, and ``agenda_wait_s`` for the searches of a goal agenda)
 
 
-def empty_run(task: ir.Task, limit: int, plan: Plan | None = None) -> ValidationReport | None:
+def empty_run(
+    task: ir.Task, limit: int, plan: Plan | None = None, budget_s: float | None = None
+) -> ValidationReport | None:
     """The empty plan (or the world after ``plan``'s steps) simulated to its first
-    ``limit`` happenings after time 0 (within :data:`BUDGET_S`); None without waiting
-    points or processes."""
+    ``limit`` happenings after time 0 (within ``budget_s`` seconds, by default
+    :data:`BUDGET_S`); None without waiting points or processes."""
     if limit <= 0 or not task.processes:
         return None
     steps = [] if plan is None else list(plan.steps)
-    budget = time.monotonic() + BUDGET_S
+    budget = time.monotonic() + (BUDGET_S if budget_s is None else budget_s)
     run = Plan(steps, end_time=HORIZON)
     return simulate(task, run, max_happenings=len(steps) + limit + 1, deadline=budget)
 

@@ -52,11 +52,13 @@ class EncodingConfig:
     goal_agenda: bool = False  # satisficing: the goal's groups reached one search at a time
     agenda_bound: int = 6  # ... each search up to this many happenings, else the whole search
     agenda_wait_points: int = 8  # ... each with at most this many waiting points
+    agenda_wait_s: float = 1.0  # ... found in at most this many seconds of simulation
     lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
     bound_offset: int = 0  # ... starting with this one (0 <= offset < stride)
     wait_points: int = 64  # happening 0 may start at one of this many happenings of the empty plan
+    wait_budget_s: float = 5.0  # ... simulated for at most this many seconds (slow exact roots)
     random_seed: int = 0  # z3's random seed (restarts count up from it); pysmt ignores it
 
     @property
@@ -91,6 +93,8 @@ class EncodingConfig:
             raise InputError("random_seed must not be negative", found=str(self.random_seed))
         if self.wait_points < 0:
             raise InputError("wait_points must not be negative", found=str(self.wait_points))
+        if self.wait_budget_s <= 0 or self.agenda_wait_s <= 0:
+            raise InputError("wait_budget_s and agenda_wait_s must be positive")
         if self.settle_rounds < 0:
             raise InputError("settle_rounds must not be negative")
         if self.activity_rounds < 0 or self.rounds_on_rejection < 0:

@@ -112,7 +112,10 @@ def _plan_agenda(
     """The goal agenda's plan (:mod:`agenda`), each search's part trimmed, the whole
     validated and tidied; None if it fails."""
     waits = min(config.wait_points, config.agenda_wait_points)
-    each = replace(config, goal_agenda=False, trim_plan=False, wait_points=waits)
+    budget = min(config.wait_budget_s, config.agenda_wait_s)  # MCUA: sympy's exact roots
+    each = replace(
+        config, goal_agenda=False, trim_plan=False, wait_points=waits, wait_budget_s=budget
+    )
     b = search.bounds
     cap = range(b.start, min(b.stop, config.agenda_bound + 1), b.step)
 

@@ -144,3 +144,14 @@ def test_the_simulation_stops_at_its_budget(monkeypatch: pytest.MonkeyPatch) -> 
     assert [t for t, _ in waiting_points(task_of("seal"), 32)] == [2]
     monkeypatch.setattr(wait, "BUDGET_S", 0.0)
     assert waiting_points(task_of("seal"), 32) == []
+
+
+def test_the_simulation_stops_after_the_configured_budget() -> None:
+    task = task_of("seal")
+    short = empty_run(task, 32, budget_s=1e-9)  # spent before the first happening ends
+    assert short is not None and short.failure is not None and short.failure.kind == "budget"
+    assert waiting_points(task, 32, short) == []
+    assert plan_task(task, EncodingConfig(), bounds=range(4)).waiting_points == 2
+    assert plan_task(task, EncodingConfig(wait_budget_s=1e-9), bounds=range(4)).waiting_points == 0
+    with pytest.raises(InputError):
+        EncodingConfig(agenda_wait_s=0)
