@@ -17,8 +17,10 @@ move is reached first, and the later rotations of the joints below it leave it a
 ties in the goal's order. The agenda is satisficing (the plan's happenings are not the
 least number). A search starts from rational values: after an irrational crossing
 (MCUA) the next one starts at the world's first happening with rational values (a link
-that came to rest), if there is one among the next few. When a group's search fails
-within its bound, or no rational start is found, the caller runs the complete search.
+that came to rest), if there is one among the next few. A group whose search fails
+within its bound or its share of the time is tried again after the others; when the
+last one fails, the agenda starts again with it first (a couple of times); when that
+fails too, or no rational start is found, the caller runs the complete search.
 """
 
 from __future__ import annotations
@@ -37,6 +39,8 @@ from .simplify import conjuncts
 from .trace import ValidationReport
 
 RATIONAL_LOOKAHEAD = 8  # happenings of the world searched for a rational state
+MIN_SHARE_S = 2.0  # a search's least share of the time before its group is postponed
+RESTARTS = 2  # times the agenda starts again with the group that failed last first
 Stage = Callable[[ir.Task, float | None], Any]  # a search of one stage's task: an Outcome
 
 
@@ -95,36 +99,77 @@ def shifted(prefix: Plan, stage: Plan, offset: Fraction, end: Fraction) -> Plan:
     return Plan(steps, end if end > last else None, prefix.source)
 
 
+Group = tuple[ir.Condition, ...]
+
+
 def run_agenda(
     task: ir.Task, stage: Stage, time_left: Callable[[], float | None]
 ) -> tuple[list, Plan | None]:
     """The stages' outcomes (each with its own plan and report), the last one reaching
-    the whole goal, and their plans joined in time; ([], None) when a stage fails (or the
-    goal has a single group)."""
-    groups = goal_groups(task)
-    if len(groups) < 2:
+    the whole goal, and their plans joined in time; ([], None) when the agenda fails
+    (or the goal has a single group). A group whose search fails (no plan within its
+    bound, or out of its share of the time) waits behind the others (as many times in
+    all as there are groups): from the state they leave it may be near (a link whose
+    goal needs its neighbours' rotations first). When the last group fails, the agenda
+    starts again with it first (at most :data:`RESTARTS` times)."""
+    order = goal_groups(task)
+    if len(order) < 2:
         return [], None
+    for restart in range(RESTARTS + 1):
+        done, plan, failed = _run_order(task, order, stage, time_left, restart < RESTARTS)
+        if plan is not None or failed is None or failed == order[0]:
+            return done, plan
+        order = [failed, *(g for g in order if g != failed)]
+    return [], None
+
+
+def _run_order(
+    task: ir.Task,
+    groups: list[Group],
+    stage: Stage,
+    time_left: Callable[[], float | None],
+    again: bool,
+) -> tuple[list, Plan | None, Group | None]:
+    """One pass of the agenda in this order: (outcomes, plan, None) when it reaches the
+    goal, else ([], None, the last group that failed, or None if another cause)."""
     plan, offset = Plan([], None, "<agenda>"), Fraction(0)
     true, values = task.init_true, dict(task.init_values)
     done: list = []
-    for k in range(1, len(groups) + 1):
-        goal = ir.And(tuple(c for g in groups[:k] for c in g))
+    reached: list[Group] = []
+    todo, postponed = list(groups), 0
+    while todo:
+        if (left := time_left()) is not None and left <= 0:
+            return [], None, None
+        goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
-        out = stage(part, time_left())
+        out = stage(part, _share(left, len(todo) + (1 if again else 0)))
         if out.status != "plan" or out.plan is None or out.report is None:
-            return [], None
+            if len(todo) == 1 or postponed == len(groups):
+                return [], None, todo[0]
+            todo.append(todo.pop(0))
+            postponed += 1
+            continue
         report = out.report
         end = offset + Fraction(report.end_time)
         plan = shifted(plan, out.plan, offset, end)
         done.append(out)
-        if k == len(groups):
+        reached.append(todo.pop(0))
+        if not todo:
             break
         rational = _rational_start(part, out.plan, report)
         if rational is None:
-            return [], None
+            return [], None, None
         wait, state = rational
         true, values, offset = state.true, dict(state.values), end + wait
-    return done, plan
+    return done, plan, None
+
+
+def _share(left: float | None, searches: int) -> float | None:
+    """A search's time: an equal share of the time left among the ``searches`` that may
+    follow (at least :data:`MIN_SHARE_S`); a last search gets all of it."""
+    if left is None or searches <= 1:
+        return left
+    return min(left, max(MIN_SHARE_S, left / searches))
 
 
 def _rational_start(

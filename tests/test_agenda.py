@@ -17,6 +17,7 @@ from smtplan_amao.errors import ExitCode
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import Plan, PlanStep, read_plan
 from smtplan_amao.planner import plan_task
+from smtplan_amao.simplify import conjuncts
 from smtplan_amao.validate import validate
 
 ROOT = Path(__file__).parent.parent
@@ -134,3 +135,41 @@ def test_each_search_is_trimmed_on_its_own_task() -> None:
     assert plain.reason.startswith("goal agenda") and trimmed.reason.startswith("goal agenda")
     assert len(trimmed.plan.steps) < len(plain.plan.steps)
     assert validate(task, trimmed.plan).valid and "trim" in trimmed.timings
+
+
+def test_a_group_out_of_reach_waits_for_the_others() -> None:
+    """(lit) and (wired) have one writer each, so the goal's order puts (lit) first; one
+    happening cannot reach it from the start, but can once (wired) holds."""
+    fixtures = ROOT / "tests/fixtures/agenda"
+    task = load_task(fixtures / "postpone-domain.pddl", fixtures / "postpone-problem.pddl")
+    assert [g[0].name for g in goal_groups(task)] == ["(lit)", "(wired)"]
+    config = replace(AGENDA, actions_per_happening=1, agenda_bound=0)
+    tried: list[str] = []
+
+    def stage(part: ir.Task, limit: float | None):
+        tried.append(" ".join(c.name for c in conjuncts(part.goal)))
+        each = replace(config, goal_agenda=False, trim_plan=False)
+        return plan_task(part, each, bounds=range(1), stage=True)
+
+    stages, plan = run_agenda(task, stage, lambda: None)
+    assert tried == ["(lit)", "(wired)", "(wired) (lit)"]
+    assert len(stages) == 2 and plan is not None and validate(task, plan).valid
+    outcome = plan_task(task, config, bounds=range(3))
+    assert outcome.reason == "goal agenda: 2 searches" and validate(task, outcome.plan).valid
+
+
+def test_the_agenda_starts_again_with_the_group_that_failed_last() -> None:
+    fixtures = ROOT / "tests/fixtures/agenda"
+    task = load_task(fixtures / "restart-domain.pddl", fixtures / "restart-problem.pddl")
+    config = replace(AGENDA, actions_per_happening=1, agenda_bound=0)
+    tried: list[str] = []
+
+    def stage(part: ir.Task, limit: float | None):
+        tried.append(" ".join(c.name for c in conjuncts(part.goal)))
+        each = replace(config, goal_agenda=False, trim_plan=False)
+        return plan_task(part, each, bounds=range(1), stage=True)
+
+    stages, plan = run_agenda(task, stage, lambda: None)
+    assert tried == ["(closed)", "(closed) (painted)", "(painted)", "(painted) (closed)"]
+    assert len(stages) == 2 and plan is not None and validate(task, plan).valid
+    assert [s.action for s in plan.steps] == ["(paint)", "(close)"]
