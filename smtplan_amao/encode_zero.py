@@ -44,6 +44,58 @@ def guard_literals(cond: ir.Condition) -> tuple[Literal, ...]:
     return tuple(out)
 
 
+Statics = tuple[dict, dict, dict, dict, dict]  # traj, guards, paths, wraps, blocking
+_STATICS: dict[tuple[Any, ...], Statics] = {}
+_STATICS_SIZE = 32
+
+
+def _statics(task: ir.Task, field: dict[str, Poly], config: EncodingConfig) -> Statics:
+    """What the intervals of ``task`` share: trajectories, guarded comparisons, wraps.
+
+    Computed once per operators and flow: a goal agenda encodes the same operators
+    (the later searches' cones are the whole task) from one initial state after
+    another. The key compares the operators by value (the cone builds them anew)."""
+    depth = config.max_taylor_degree
+    key = (task.processes, task.events, tuple(sorted(field.items())), depth)
+    key += (config.zero_crossing, config.wrap_in_interval)
+    found = _STATICS.get(key)
+    if found is not None:
+        return found
+    traj = {f: trajectory(Poly.var(f), field, depth) for f in sorted(field)}
+    guards: dict[Poly, set[tuple[Literal, ...]]] = {}
+    conditions = [p.precondition for p in task.processes] + [e.precondition for e in task.events]
+    for cond in conditions:
+        lits = guard_literals(cond) if config.zero_crossing == "guarded" else ()
+        for cmp in compares_in(cond):
+            if cmp.expr.variables() & set(field):
+                guards.setdefault(cmp.expr, set()).add(lits)
+    paths = {p: trajectory(p, field, depth) for p in guards}
+    wraps = find_wraps(task, field, depth) if config.wrap_in_interval else {}
+    if len(_STATICS) >= _STATICS_SIZE:
+        _STATICS.clear()
+    found = _STATICS[key] = (traj, guards, paths, wraps, _blocking(task, wraps))
+    return found
+
+
+def _blocking(
+    task: ir.Task, wraps: dict[str, Wrap]
+) -> dict[tuple[str, str], set[tuple[Literal, ...]]]:
+    """Per (wrap fluent, direction): the guards of preconditions that would notice it."""
+    out: dict[tuple[str, str], set[tuple[Literal, ...]]] = {}
+    ops = [(p, bool(p.effects)) for p in task.processes] + [(e, True) for e in task.events]
+    for op, exact in ops:
+        for cmp in compares_in(op.precondition):
+            for x in sorted(cmp.expr.variables() & set(wraps)):
+                wrap = wraps[x]
+                for direction, own in (("up", wrap.up), ("down", wrap.down)):
+                    if own is None or op.name == own:
+                        continue
+                    if not transparent(cmp, wrap, direction, exact):
+                        lits = guard_literals(op.precondition)
+                        out.setdefault((x, direction), set()).add(lits)
+    return out
+
+
 class ZeroCrossing:
     def __init__(
         self,
@@ -53,36 +105,10 @@ class ZeroCrossing:
         config: EncodingConfig,
     ) -> None:
         self.enc, self.config = enc, config
-        depth = config.max_taylor_degree
-        self.traj = {f: trajectory(Poly.var(f), field, depth) for f in sorted(field)}
-        self.guards: dict[Poly, set[tuple[Literal, ...]]] = {}
-        conditions = [p.precondition for p in task.processes] + [
-            e.precondition for e in task.events
-        ]
-        for cond in conditions:
-            lits = guard_literals(cond) if config.zero_crossing == "guarded" else ()
-            for cmp in compares_in(cond):
-                if cmp.expr.variables() & set(field):
-                    self.guards.setdefault(cmp.expr, set()).add(lits)
-        self.paths = {p: trajectory(p, field, depth) for p in self.guards}
-        self.wraps = find_wraps(task, field, depth) if config.wrap_in_interval else {}
-        self.blocking = self._blocking(task)
-
-    def _blocking(self, task: ir.Task) -> dict[tuple[str, str], set[tuple[Literal, ...]]]:
-        """Per (wrap fluent, direction): the guards of preconditions that would notice it."""
-        out: dict[tuple[str, str], set[tuple[Literal, ...]]] = {}
-        ops = [(p, bool(p.effects)) for p in task.processes] + [(e, True) for e in task.events]
-        for op, exact in ops:
-            for cmp in compares_in(op.precondition):
-                for x in sorted(cmp.expr.variables() & set(self.wraps)):
-                    wrap = self.wraps[x]
-                    for direction, own in (("up", wrap.up), ("down", wrap.down)):
-                        if own is None or op.name == own:
-                            continue
-                        if not transparent(cmp, wrap, direction, exact):
-                            lits = guard_literals(op.precondition)
-                            out.setdefault((x, direction), set()).add(lits)
-        return out
+        # shared with other encoders of the same operators: read, never changed
+        self.traj, self.guards, self.paths, self.wraps, self.blocking = _statics(
+            task, field, config
+        )
 
     def interval(self, i: int, prev: HappeningVars, time: Term) -> SymState:
         """Flow from ``out_i`` to ``t_{i+1} = time``; returns the state reached there."""

@@ -165,6 +165,7 @@ def test_without_the_transparency_check_the_validator_disagrees(
     honest = planner.plan_task(task, WRAPPING, bounds=range(0, 2))
     assert honest.status == "no-plan-in-bound" and not honest.rejected
     monkeypatch.setattr(encode_zero, "transparent", lambda *args: True)
+    monkeypatch.setattr(encode_zero, "_STATICS", {})  # the honest statics were kept
     with pytest.raises(RejectedModel, match="goal does not hold"):
         planner.plan_task(task, WRAPPING, bounds=range(0, 2))
 
@@ -188,3 +189,21 @@ def test_other_shapes_of_a_wrap_qualify(trigger: str, effect: str) -> None:
     wrapping = planner.plan_task(task, WRAPPING, bounds=range(0, 4))
     assert (plain.bound, wrapping.bound) == (2, 1)  # go at 0; the wrap at 5 inside
     assert all(out.report and out.report.valid for out in (plain, wrapping))
+
+
+def test_encoders_of_equal_operators_share_their_statics() -> None:
+    """A goal agenda's searches encode equal operators from other initial states: the
+    trajectories and wraps are computed once; other operators get their own."""
+    from dataclasses import replace
+
+    from smtplan_amao.encode_zero import _statics
+
+    task = load_task(ROOT / "domains/mcu-modified.pddl", FIXTURES / "wrap-mcu-modified-pinned.pddl")
+    field = vector_field(task.processes)
+    other = replace(task, init_values={**task.init_values}, goal=ir.TRUE)
+    rebuilt = replace(task, events=tuple(replace(e) for e in task.events))  # equal, not same
+    first = _statics(task, field, WRAPPING)
+    assert _statics(other, field, WRAPPING) is first
+    assert _statics(rebuilt, field, WRAPPING) is first
+    fewer = replace(task, events=task.events[1:])
+    assert _statics(fewer, field, WRAPPING) is not first
