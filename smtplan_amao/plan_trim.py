@@ -42,15 +42,24 @@ def _candidates(steps: list[PlanStep]) -> Iterator[tuple[int, ...]]:
                 break
 
 
+def _running_at_end(report: ValidationReport) -> frozenset[str]:
+    """The processes active after the last happening of the run (until its end)."""
+    return frozenset(report.happenings[-1].processes) if report.happenings else frozenset()
+
+
 def trim_plan(
     task: ir.Task,
     plan: Plan,
     report: ValidationReport,
     deadline: float | None = None,
     budget_s: float = BUDGET_S,
+    at_rest: bool = False,
 ) -> tuple[Plan, ValidationReport]:
     """The plan with every removable step removed (as far as the deadline and the
-    budget allow: a validation still running then is cut short), and its report."""
+    budget allow: a validation still running then is cut short), and its report.
+    With ``at_rest``, a removal must not leave a process running at the end that the
+    plan stopped (a goal agenda's next search starts from that end)."""
+    running = _running_at_end(report)
     if len(plan.steps) > MAX_STEPS:
         return plan, report
     stop = time.time() + budget_s
@@ -69,6 +78,8 @@ def trim_plan(
                     verdict = validate(task, shorter, resume=resume)
             except Expired:
                 return plan, report
+            if verdict.valid and at_rest and not _running_at_end(verdict) <= running:
+                continue
             if verdict.valid:  # its run starts at ``resume``: the checkpoints before it hold
                 earlier = [
                     p

@@ -141,7 +141,7 @@ def _plan_agenda(
             start = time.perf_counter()
             spent = time.time() - began_stage
             until = min(short_deadline(deadline, spent), time.time() + AGENDA_TRIM_S)
-            out.plan, out.report = trim_plan(part, out.plan, out.report, until)
+            out.plan, out.report = trim_plan(part, out.plan, out.report, until, at_rest=True)
             out.timings["trim"] = time.perf_counter() - start
         return out
 

@@ -127,14 +127,19 @@ def test_the_json_names_the_search_of_every_bound(capsys: pytest.CaptureFixture[
 
 
 def test_each_search_is_trimmed_on_its_own_task() -> None:
-    """A search's plan may leave a rotation running or stop and start it again; trimmed
-    before the next search starts, the whole plan is shorter and still validates."""
-    task = _task("nog-modified", "modified/nog/n04-t3")
+    """A search's plan may stop and start a rotation again; trimmed before the next
+    search starts, the whole plan is shorter, still validates, and ends at rest (a
+    removal that leaves a rotation running is refused: the next search starts there)."""
+    from smtplan_amao.plan_trim import _running_at_end
+
+    task = _task("nog-modified", "modified/nog/n05-t2")
     plain = plan_task(task, replace(AGENDA, trim_plan=False), bounds=range(31))
     trimmed = plan_task(task, AGENDA, bounds=range(31))
     assert plain.reason.startswith("goal agenda") and trimmed.reason.startswith("goal agenda")
     assert len(trimmed.plan.steps) < len(plain.plan.steps)
-    assert validate(task, trimmed.plan).valid and "trim" in trimmed.timings
+    report = validate(task, trimmed.plan)
+    assert report.valid and "trim" in trimmed.timings
+    assert not _running_at_end(report)  # NoG: nothing moves once the rotations stop
 
 
 def test_a_group_out_of_reach_waits_for_the_others() -> None:

@@ -86,3 +86,22 @@ def test_a_validation_that_outlasts_the_budget_is_cut_short(monkeypatch) -> None
     trimmed, trimmed_report = trim_plan(task, padded, report, budget_s=0.3)
     assert trimmed is padded and trimmed_report is report
     assert not finished
+
+
+def test_at_rest_a_final_stop_is_kept() -> None:
+    """The witness's last stop is not needed for the goal (it holds with the rotation
+    still running at the end); at rest (a goal agenda's searches) the stop stays."""
+    from pathlib import Path
+
+    from smtplan_amao.plan_trim import _running_at_end
+
+    root = Path(__file__).resolve().parent.parent
+    task = load_task(
+        root / "domains/nog-modified.pddl", root / "instances/problems/modified/nog/n03-t1.pddl"
+    )
+    plan = read_plan(root / "instances/witnesses/nog/n03-t1.plan")
+    report = validate(task, plan)
+    loose, loose_report = trim_plan(task, plan, report)
+    kept, kept_report = trim_plan(task, plan, report, at_rest=True)
+    assert len(loose.steps) == len(plan.steps) - 1 and _running_at_end(loose_report)
+    assert kept.steps == plan.steps and not _running_at_end(kept_report)
