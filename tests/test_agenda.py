@@ -142,39 +142,38 @@ def test_each_search_is_trimmed_on_its_own_task() -> None:
     assert not _running_at_end(report)  # NoG: nothing moves once the rotations stop
 
 
-def test_a_group_out_of_reach_waits_for_the_others() -> None:
-    """(lit) and (wired) have one writer each, so the goal's order puts (lit) first; one
-    happening cannot reach it from the start, but can once (wired) holds."""
+ONE_HAPPENING = replace(AGENDA, actions_per_happening=1, agenda_bound=0)
+
+
+def _one_happening_agenda(name: str) -> tuple[ir.Task, list[str], list, Plan | None]:
+    """The agenda on a fixture with searches of one happening and one action: the task,
+    the goals its searches were asked, their outcomes and the joined plan."""
     fixtures = ROOT / "tests/fixtures/agenda"
-    task = load_task(fixtures / "postpone-domain.pddl", fixtures / "postpone-problem.pddl")
-    assert [g[0].name for g in goal_groups(task)] == ["(lit)", "(wired)"]
-    config = replace(AGENDA, actions_per_happening=1, agenda_bound=0)
+    task = load_task(fixtures / f"{name}-domain.pddl", fixtures / f"{name}-problem.pddl")
     tried: list[str] = []
 
     def stage(part: ir.Task, limit: float | None):
         tried.append(" ".join(c.name for c in conjuncts(part.goal)))
-        each = replace(config, goal_agenda=False, trim_plan=False)
+        each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
         return plan_task(part, each, bounds=range(1), stage=True)
 
     stages, plan = run_agenda(task, stage, lambda: None)
+    return task, tried, stages, plan
+
+
+def test_a_group_out_of_reach_waits_for_the_others() -> None:
+    """(lit) and (wired) have one writer each, so the goal's order puts (lit) first; one
+    happening cannot reach it from the start, but can once (wired) holds."""
+    task, tried, stages, plan = _one_happening_agenda("postpone")
+    assert [g[0].name for g in goal_groups(task)] == ["(lit)", "(wired)"]
     assert tried == ["(lit)", "(wired)", "(wired) (lit)"]
     assert len(stages) == 2 and plan is not None and validate(task, plan).valid
-    outcome = plan_task(task, config, bounds=range(3))
+    outcome = plan_task(task, ONE_HAPPENING, bounds=range(3))
     assert outcome.reason == "goal agenda: 2 searches" and validate(task, outcome.plan).valid
 
 
 def test_the_agenda_starts_again_with_the_group_that_failed_last() -> None:
-    fixtures = ROOT / "tests/fixtures/agenda"
-    task = load_task(fixtures / "restart-domain.pddl", fixtures / "restart-problem.pddl")
-    config = replace(AGENDA, actions_per_happening=1, agenda_bound=0)
-    tried: list[str] = []
-
-    def stage(part: ir.Task, limit: float | None):
-        tried.append(" ".join(c.name for c in conjuncts(part.goal)))
-        each = replace(config, goal_agenda=False, trim_plan=False)
-        return plan_task(part, each, bounds=range(1), stage=True)
-
-    stages, plan = run_agenda(task, stage, lambda: None)
+    task, tried, stages, plan = _one_happening_agenda("restart")
     assert tried == ["(closed)", "(closed) (painted)", "(painted)", "(painted) (closed)"]
     assert len(stages) == 2 and plan is not None and validate(task, plan).valid
     assert [s.action for s in plan.steps] == ["(paint)", "(close)"]
