@@ -21,8 +21,8 @@ def runs(path: Path, config: str | None = None) -> list[dict]:
     return [r for r in rows if config is None or r["config"] == config]
 
 
-def main(out: Path) -> None:
-    rows = runs(next(HERE.glob("smtplan-agenda-*.jsonl")))
+def main(out: Path, commit: str) -> None:
+    rows = runs(HERE / f"smtplan-agenda-{commit}.jsonl")
     twelve = runs(HERE.parent / "ablation-agenda" / "ablation.jsonl", "agenda")
     rows += [r for r in twelve if r["params"]["formulation"] == "modified"]
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -40,11 +40,12 @@ def main(out: Path) -> None:
     ax.set_xlabel("links")
     ax.set_ylabel("CPU s (limit 60)")
     ax.set_yscale("log")
-    ax.set_title("smtplan-amao, preset agenda (Modified)")
+    ax.set_title(f"smtplan-amao {commit}, preset agenda (Modified)")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
 
 
-if __name__ == "__main__":
-    main(Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "time-by-links.png")
+if __name__ == "__main__":  # plot.py [COMMIT [OUT]]: the runs of that commit, the latest by default
+    commit = sys.argv[1] if len(sys.argv) > 1 else "1302964"
+    main(Path(sys.argv[2]) if len(sys.argv) > 2 else HERE / "time-by-links.png", commit)
