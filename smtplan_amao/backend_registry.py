@@ -6,8 +6,6 @@ from collections.abc import Callable, Sequence
 from fractions import Fraction
 from typing import Any, Protocol
 
-from .backend_pysmt import PysmtBackend
-from .backend_yices import YicesBackend
 from .backend_z3 import Z3Backend
 from .errors import InputError
 
@@ -46,12 +44,24 @@ class Backend(Protocol):
     def size(self) -> tuple[int, int]: ...
 
 
+def _pysmt(preprocess: Any, options: Sequence[tuple[str, Any]]) -> Backend:
+    from .backend_pysmt import PysmtBackend  # imported when chosen: pysmt takes 50 ms
+
+    return PysmtBackend(preprocess, options)
+
+
+def _yices(preprocess: Any, options: Sequence[tuple[str, Any]]) -> Backend:
+    from .backend_yices import YicesBackend
+
+    return YicesBackend(preprocess, options)
+
+
 # each takes (preprocess, options): z3's tactics and solver parameters, which the other
 # back ends, with solvers of their own, accept and ignore
 BACKENDS: dict[str, Callable[[Any, Sequence[tuple[str, Any]]], Backend]] = {
     "z3": Z3Backend,
-    "pysmt": PysmtBackend,
-    "yices": YicesBackend,  # the optional extra 'yices'
+    "pysmt": _pysmt,
+    "yices": _yices,  # the optional extra 'yices'
 }
 
 
