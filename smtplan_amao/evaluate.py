@@ -76,16 +76,19 @@ def value(poly: Poly, state: State) -> Num:
     return normalize(poly.evaluate(lookup))
 
 
+_SIGN_TESTS: dict[str, Callable[[Any], bool]] = {
+    "<": lambda s: s < 0,
+    "<=": lambda s: s <= 0,
+    "=": lambda s: s == 0,
+    ">=": lambda s: s >= 0,
+    ">": lambda s: s > 0,
+    "!=": lambda s: s != 0,
+}
+
+
 def compare_holds(op: ir.CompareOp, sign: int) -> bool:
     """Truth of ``x OP 0`` given the exact sign of ``x``."""
-    return {
-        "<": sign < 0,
-        "<=": sign <= 0,
-        "=": sign == 0,
-        ">=": sign >= 0,
-        ">": sign > 0,
-        "!=": sign != 0,
-    }[op]
+    return _SIGN_TESTS[op](sign)
 
 
 def holds(cond: ir.Condition, state: State) -> bool:
@@ -133,14 +136,6 @@ def holds_with(cond: ir.Condition, state: State, sign_of: Any) -> bool:
 Test = Callable[[frozenset[str], Any], bool]  # (true atoms, sign_of) -> truth
 _COMPILED: dict[int, tuple[ir.Condition, Test]] = {}  # id -> (the condition, kept alive)
 _COMPILED_SIZE = 1 << 16
-_SIGN_TESTS: dict[str, Callable[[int], bool]] = {
-    "<": lambda s: s < 0,
-    "<=": lambda s: s <= 0,
-    "=": lambda s: s == 0,
-    ">=": lambda s: s >= 0,
-    ">": lambda s: s > 0,
-    "!=": lambda s: s != 0,
-}
 
 
 def _compiled(cond: ir.Condition) -> Test:
