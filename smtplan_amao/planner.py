@@ -113,9 +113,7 @@ def _plan_agenda(
     validated and tidied; None if it fails."""
     waits = min(config.wait_points, config.agenda_wait_points)
     budget = min(config.wait_budget_s, config.agenda_wait_s)  # MCUA: sympy's exact roots
-    each = replace(
-        config, goal_agenda=False, trim_plan=False, wait_points=waits, wait_budget_s=budget
-    )
+    each = replace(config, goal_agenda=False, wait_points=waits, wait_budget_s=budget)
     b = search.bounds
     cap = range(b.start, min(b.stop, config.agenda_bound + 1), b.step)
 
@@ -128,22 +126,12 @@ def _plan_agenda(
 
     def stage(part: ir.Task, limit: float | None) -> Outcome:
         searches[0] += 1
-        began_stage = time.time()
         try:
-            out = plan_task(
+            return plan_task(
                 part, each, search.backend, cap, limit, None, False, labelled, search.measure, True
             )
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))
-        if config.trim_plan and out.plan is not None and out.report is not None:
-            # trimmed here, on the search's own task: its plan is short and its run
-            # covers only its part of the time (the whole plan's validations are long)
-            start = time.perf_counter()
-            spent = time.time() - began_stage
-            until = min(short_deadline(deadline, spent), time.time() + AGENDA_TRIM_S)
-            out.plan, out.report = trim_plan(part, out.plan, out.report, until, at_rest=True)
-            out.timings["trim"] = time.perf_counter() - start
-        return out
 
     stages, plan = run_agenda(task, stage, lambda: _time_left(deadline))
     if plan is None or (report := validate(task, plan)).failure is not None:
@@ -171,7 +159,8 @@ class Search:
     optimize: bool | str
     on_bound: Any
     measure: bool
-    stage: bool = False  # a goal agenda's search: no reachability analysis, no tidying
+    stage: bool = False  # a goal agenda's search: no reachability analysis, no tidying,
+    # trimmed at rest on its own task
 
 
 def _plan_task(
@@ -241,7 +230,9 @@ def _plan_task(
         start = time.perf_counter()
         # tidying is worth a share of the search's time, not ten seconds of a 1 s plan
         until = short_deadline(deadline, time.time() - began)
-        out.plan, out.report = trim_plan(task, out.plan, out.report, until)
+        if search.stage:  # a goal agenda's search: a short plan; the next search starts
+            until = min(until, time.time() + AGENDA_TRIM_S)  # from its end, at rest
+        out.plan, out.report = trim_plan(task, out.plan, out.report, until, at_rest=search.stage)
         out.timings["trim"] = time.perf_counter() - start
     return out
 
