@@ -113,7 +113,7 @@ def check_reads(rates: Rates, values: Mapping[str, Num]) -> None:
 
 
 _SERIES: dict[tuple[tuple[str, Poly], ...], list[tuple[str, list[Poly]]]] = {}
-_SERIES_SIZE = 4096
+_MEMO_SIZE = 4096  # entries of each memo table below, cleared when full
 
 
 def _series_of(rates: Rates) -> list[tuple[str, list[Poly]]]:
@@ -122,7 +122,7 @@ def _series_of(rates: Rates) -> list[tuple[str, list[Poly]]]:
     key = tuple(sorted(rates.items()))
     found = _SERIES.get(key)
     if found is None:
-        if len(_SERIES) >= _SERIES_SIZE:
+        if len(_SERIES) >= _MEMO_SIZE:
             _SERIES.clear()
         found = _SERIES[key] = [(f, lie_series(f, rates)) for f, _ in key]
     return found
@@ -157,7 +157,7 @@ def _linear(poly: Poly) -> tuple[Fraction, tuple[tuple[str, Fraction], ...]] | N
     the simulator follows the same thresholds along every interval)."""
     if poly in _LINEAR:
         return _LINEAR[poly]
-    if len(_LINEAR) >= _SERIES_SIZE:
+    if len(_LINEAR) >= _MEMO_SIZE:
         _LINEAR.clear()
     const, pairs = Fraction(0), []
     for mono, c in poly.terms.items():
