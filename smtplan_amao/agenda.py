@@ -33,12 +33,15 @@ from typing import Any
 from . import ir
 from .encode_cone import cond_vars, writes
 from .encode_wait import empty_run, waiting_points
-from .evaluate import State
+from .evaluate import State, holds
 from .plan import Plan
 from .simplify import conjuncts
+from .timebox import Expired, timebox
 from .trace import ValidationReport
 
 RATIONAL_LOOKAHEAD = 8  # happenings of the world searched for a rational state
+RATIONAL_BUDGET_S = 2.0  # ... and seconds: after irrational crossings every step of the
+# world is sympy arithmetic on nested radicals, one step of which can take minutes
 MIN_SHARE_S = 2.0  # a search's least share of the time before its group is postponed
 RESTARTS = 2  # times the agenda starts again with the group that failed last first
 Stage = Callable[[ir.Task, float | None], Any]  # a search of one stage's task: an Outcome
@@ -140,6 +143,12 @@ def _run_order(
     while todo:
         if (left := time_left()) is not None and left <= 0:
             return [], None, None
+        for group in _holding(todo, reached, State(frozenset(true), values)):
+            reached.append(group)
+            todo.remove(group)
+        if not todo:  # the last groups held where the world was left: no search
+            plan = shifted(plan, Plan([], None), offset, offset)
+            break
         goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
         out = stage(part, _share(left, len(todo) + (1 if again else 0)))
@@ -164,6 +173,18 @@ def _run_order(
     return done, plan, None
 
 
+def _holding(todo: list[Group], reached: list[Group], state: State) -> list[Group]:
+    """The first groups of ``todo`` that hold in ``state`` together with those
+    ``reached``: each would be a search whose goal holds at its start (its plan empty),
+    so none is run. In order: a later group reached early changes every later search."""
+    out: list[Group] = []
+    for group in todo:
+        if not holds(ir.And(tuple(c for g in [*reached, *out, group] for c in g)), state):
+            break
+        out.append(group)
+    return out
+
+
 def _share(left: float | None, searches: int) -> float | None:
     """A search's time: an equal share of the time left among the ``searches`` that may
     follow (at least :data:`MIN_SHARE_S`); a last search gets all of it."""
@@ -178,13 +199,19 @@ def _rational_start(
     """Where the next search may start after ``plan`` (a search's own, on ``part``):
     its end state if rational, else the first happening with rational values of the
     world left to itself after it (MCUA: a link that came to rest), as (delay after the
-    plan's end, state); None if there is none among the next few."""
+    plan's end, state); None if there is none among the next few, or none found within
+    :data:`RATIONAL_BUDGET_S`."""
     state, end = report.final_state, Fraction(report.end_time)
     exact = rational_values(dict(state.values))
     if exact is not None:
         return Fraction(0), replace(state, values=exact)
-    later = empty_run(part, len(report.happenings) + RATIONAL_LOOKAHEAD, plan)
-    points = waiting_points(part, RATIONAL_LOOKAHEAD, later, after=end) if later else []
+    steps = len(report.happenings) + RATIONAL_LOOKAHEAD
+    try:
+        with timebox(RATIONAL_BUDGET_S):  # the simulation's own budget is per step
+            later = empty_run(part, steps, plan, RATIONAL_BUDGET_S)
+            points = waiting_points(part, RATIONAL_LOOKAHEAD, later, after=end) if later else []
+    except Expired:
+        return None
     if not points:
         return None
     at, found = points[0]  # the waiting points' values are rational

@@ -132,7 +132,7 @@ def test_each_search_is_trimmed_on_its_own_task() -> None:
     removal that leaves a rotation running is refused: the next search starts there)."""
     from smtplan_amao.plan_trim import _running_at_end
 
-    task = _task("nog-modified", "modified/nog/n05-t2")
+    task = _task("nog-original", "original/nog/n06-t4")
     plain = plan_task(task, replace(AGENDA, trim_plan=False), bounds=range(31))
     trimmed = plan_task(task, AGENDA, bounds=range(31))
     assert plain.reason.startswith("goal agenda") and trimmed.reason.startswith("goal agenda")
@@ -177,3 +177,48 @@ def test_the_agenda_starts_again_with_the_group_that_failed_last() -> None:
     assert tried == ["(closed)", "(closed) (painted)", "(painted)", "(painted) (closed)"]
     assert len(stages) == 2 and plan is not None and validate(task, plan).valid
     assert [s.action for s in plan.steps] == ["(paint)", "(close)"]
+
+
+def test_a_group_that_already_holds_is_not_searched() -> None:
+    """With (wired) true from the start, the search for (lit) leaves both true: no
+    search is run for (wired), whether it comes first in the agenda or last."""
+    fixtures = ROOT / "tests/fixtures/agenda"
+    task = load_task(fixtures / "postpone-domain.pddl", fixtures / "postpone-problem.pddl")
+    lit, wired = conjuncts(task.goal)
+    for goal, searched in (((lit, wired), "(lit)"), ((wired, lit), "(wired) (lit)")):
+        wired_first = replace(task, init_true=frozenset({"(wired)"}), goal=ir.And(goal))
+        tried: list[str] = []
+
+        def stage(part: ir.Task, limit: float | None, tried: list[str] = tried):
+            tried.append(" ".join(c.name for c in conjuncts(part.goal)))
+            each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
+            return plan_task(part, each, bounds=range(2), stage=True)
+
+        stages, plan = run_agenda(wired_first, stage, lambda: None)
+        assert tried == [searched] and len(stages) == 1
+        assert plan is not None and validate(wired_first, plan).valid
+
+
+def test_the_search_for_a_rational_start_keeps_to_its_budget(monkeypatch) -> None:
+    """After an irrational end state the world is simulated on, in sympy arithmetic
+    whose single steps can take minutes: a step still running when the budget is spent
+    is interrupted, and the agenda is told there is no rational start."""
+    import time
+
+    import sympy
+
+    from smtplan_amao import agenda
+    from smtplan_amao.evaluate import State
+    from smtplan_amao.trace import ValidationReport
+
+    def endless(*args, **kwargs):  # one step that does not end by itself
+        time.sleep(60)
+
+    monkeypatch.setattr(agenda, "empty_run", endless)
+    monkeypatch.setattr(agenda, "RATIONAL_BUDGET_S", 0.2)
+    task = _task("nog-modified", "modified/nog/n03-t1")
+    irrational = State(frozenset(), {"x": sympy.sqrt(2)})
+    report = ValidationReport(Plan([]), [], irrational, None, Fraction(1))
+    began = time.monotonic()
+    assert agenda._rational_start(task, Plan([]), report) is None
+    assert time.monotonic() - began < 5
