@@ -8,15 +8,18 @@ fluent or atom, and searches for the first group, then from the state that plan 
 for the first two groups, and so on; every search starts from the exact state the
 validator reached at the end of the plan so far (the state of a PDDL+ world decides its
 future), with its own waiting points, and asks for every group reached so far. The
-searches are small (a few happenings each), each plan is trimmed on its search's task
-(the caller's ``stage``) before the next search starts from its end, and the plan is
-their concatenation, validated as a whole on the task as written.
+searches are small (a few happenings each; the caller's ``stage`` may trim each plan on
+its search's task before the next search starts from its end), a group that already
+holds where the world was left needs none, and the plan is their concatenation,
+validated as a whole on the task as written.
 
 Order: a group written by fewer operators first (the goal on a link that fewer joints
 move is reached first, and the later rotations of the joints below it leave it alone);
 ties in the goal's order. The agenda is satisficing (the plan's happenings are not the
-least number). A search starts from rational values: after an irrational crossing
-(MCUA) the next one starts at the world's first happening with rational values (a link
+least number). A search starts from rational values: a search with groups after it is
+asked for a plan that ends in a rational state (the caller's ``stage`` excludes models
+whose plans end after an irrational crossing, MCUA); when one still does (that switch
+off), the next one starts at the world's first happening with rational values (a link
 that came to rest), if there is one among the next few. A group whose search fails
 within its bound or its share of the time is tried again after the others; when the
 last one fails, the agenda starts again with it first (a couple of times); when that
@@ -44,7 +47,9 @@ RATIONAL_BUDGET_S = 2.0  # ... and seconds: after irrational crossings every ste
 # world is sympy arithmetic on nested radicals, one step of which can take minutes
 MIN_SHARE_S = 2.0  # a search's least share of the time before its group is postponed
 RESTARTS = 2  # times the agenda starts again with the group that failed last first
-Stage = Callable[[ir.Task, float | None], Any]  # a search of one stage's task: an Outcome
+# a search of one stage's task (task, seconds, whether its plan must end in a rational
+# state): an Outcome
+Stage = Callable[[ir.Task, float | None, bool], Any]
 
 
 def goal_groups(task: ir.Task) -> list[tuple[ir.Condition, ...]]:
@@ -151,7 +156,8 @@ def _run_order(
             break
         goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
-        out = stage(part, _share(left, len(todo) + (1 if again else 0)))
+        # a search with groups after it must end where the next one can start
+        out = stage(part, _share(left, len(todo) + (1 if again else 0)), len(todo) > 1)
         if out.status != "plan" or out.plan is None or out.report is None:
             if len(todo) == 1 or postponed == len(groups):
                 return [], None, todo[0]

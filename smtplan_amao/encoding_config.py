@@ -53,6 +53,8 @@ class EncodingConfig:
     agenda_bound: int = 6  # ... each search up to this many happenings, else the whole search
     agenda_wait_points: int = 8  # ... each with at most this many waiting points
     agenda_wait_s: float = 1.0  # ... found in at most this many seconds of simulation
+    agenda_trim_s: float = 0.0  # ... each plan trimmed for at most this long (0: not at all)
+    agenda_rational_ends: bool = True  # ... each but the last ending in a rational state
     lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
@@ -95,6 +97,8 @@ class EncodingConfig:
             raise InputError("wait_points must not be negative", found=str(self.wait_points))
         if self.wait_budget_s <= 0 or self.agenda_wait_s <= 0:
             raise InputError("wait_budget_s and agenda_wait_s must be positive")
+        if self.agenda_trim_s < 0:
+            raise InputError("agenda_trim_s must not be negative", found=str(self.agenda_trim_s))
         if self.settle_rounds < 0:
             raise InputError("settle_rounds must not be negative")
         if self.activity_rounds < 0 or self.rounds_on_rejection < 0:

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from . import ir
-from .agenda import run_agenda
+from .agenda import rational_values, run_agenda
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode, tidy_times
 from .deepen import BoundRecord, deepen, remaining
@@ -34,7 +34,7 @@ from .plan_optimize import (
 from .plan_trim import trim_plan
 from .validate import ValidationReport, validate
 
-AGENDA_TRIM_S = 1.0  # the longest trimming of a goal agenda's search, and tidying after it
+AGENDA_TIDY_S = 1.0  # the longest tidying of a goal agenda's joined plan
 
 STATUS_CODES = {
     "plan": ExitCode.OK,
@@ -78,6 +78,7 @@ def plan_task(
     on_bound: Any = None,
     measure: bool = False,
     stage: bool = False,
+    rational_end: bool = False,
 ) -> Outcome:
     """Deepen, decode and validate; see :func:`_plan_task`. The validator simulates the
     whole task, the cone of influence only what reaches the goal: when a part the cone
@@ -85,7 +86,7 @@ def plan_task(
     made the validator reject every model, the search starts again with all of it."""
     deadline = None if time_limit is None else time.time() + time_limit
     share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
-    search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage)
+    search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage, rational_end)
     if config.goal_agenda and target_of(optimize, task) is None and emit_dir is None:
         reached = _plan_agenda(task, config, search, deadline)
         if reached is not None:
@@ -109,8 +110,8 @@ def _time_left(deadline: float | None) -> float | None:
 def _plan_agenda(
     task: ir.Task, config: EncodingConfig, search: Search, deadline: float | None
 ) -> Outcome | None:
-    """The goal agenda's plan (:mod:`agenda`), each search's part trimmed, the whole
-    validated and tidied; None if it fails."""
+    """The goal agenda's plan (:mod:`agenda`), each search's part trimmed for at most
+    ``agenda_trim_s``, the whole validated and tidied; None if it fails."""
     waits = min(config.wait_points, config.agenda_wait_points)
     budget = min(config.wait_budget_s, config.agenda_wait_s)  # MCUA: sympy's exact roots
     each = replace(config, goal_agenda=False, wait_points=waits, wait_budget_s=budget)
@@ -124,11 +125,22 @@ def _plan_agenda(
         if search.on_bound is not None:
             search.on_bound(record)
 
-    def stage(part: ir.Task, limit: float | None) -> Outcome:
+    def stage(part: ir.Task, limit: float | None, rational_end: bool) -> Outcome:
         searches[0] += 1
+        rational_end = rational_end and config.agenda_rational_ends
         try:
             return plan_task(
-                part, each, search.backend, cap, limit, None, False, labelled, search.measure, True
+                part,
+                each,
+                search.backend,
+                cap,
+                limit,
+                None,
+                False,
+                labelled,
+                search.measure,
+                True,
+                rational_end,
             )
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))
@@ -143,7 +155,7 @@ def _plan_agenda(
             out.timings[phase] = out.timings.get(phase, 0.0) + seconds
     out.reason = f"goal agenda: {len(stages)} searches"
     start = time.perf_counter()  # the searches' times were left as the models gave them
-    until = time.time() + AGENDA_TRIM_S
+    until = time.time() + AGENDA_TIDY_S
     out.plan, out.report = tidy_times(task, out.plan, out.report, deadline=until)
     out.timings["tidy"] = time.perf_counter() - start
     return out
@@ -160,7 +172,9 @@ class Search:
     on_bound: Any
     measure: bool
     stage: bool = False  # a goal agenda's search: no reachability analysis, no tidying,
-    # trimmed at rest on its own task
+    # trimmed at rest on its own task (``agenda_trim_s``)
+    rational_end: bool = False  # ... whose plan must end in a rational state (the next
+    # search starts there): a model whose plan does not is excluded like a rejected one
 
 
 def _plan_task(
@@ -208,7 +222,10 @@ def _plan_task(
         n = result.bound
         start = time.perf_counter()
         seen = len(out.rejected)
-        decoded = _decode_some_model(task, enc, n, deadline, out.rejected, not search.stage)
+        accept = _ends_rational if search.rational_end else None
+        decoded = _decode_some_model(
+            task, enc, n, deadline, out.rejected, not search.stage, accept=accept
+        )
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
         todo = [*result.open_below, *(m for m in todo if m > n)]
@@ -226,12 +243,12 @@ def _plan_task(
         out.plan, out.report, out.optimal = improve(task, enc, n, (plan, report), target, until)
         out.objective = describe(target, out.report)
         out.timings["optimize"] = time.perf_counter() - start
-    if config.trim_plan:
+    if config.trim_plan and (config.agenda_trim_s > 0 or not search.stage):
         start = time.perf_counter()
         # tidying is worth a share of the search's time, not ten seconds of a 1 s plan
         until = short_deadline(deadline, time.time() - began)
         if search.stage:  # a goal agenda's search: a short plan; the next search starts
-            until = min(until, time.time() + AGENDA_TRIM_S)  # from its end, at rest
+            until = min(until, time.time() + config.agenda_trim_s)  # from its end, at rest
         out.plan, out.report = trim_plan(task, out.plan, out.report, until, at_rest=search.stage)
         out.timings["trim"] = time.perf_counter() - start
     return out
@@ -269,13 +286,18 @@ def _decode_some_model(
     rejected: list[str],
     tidy: bool = True,
     tries: int = 4,
+    accept: Any = None,
 ) -> tuple[Plan, ValidationReport] | None:
     """The first model of bound ``n`` that gives a validated plan: a model whose actions
     work only at irrational instants, or whose plan the validator rejects (an encoding
-    approximation, recorded in ``rejected``), is excluded and the solver asked again."""
+    approximation, recorded in ``rejected``), is excluded and the solver asked again;
+    so is one whose validated plan ``accept(plan, report)`` refuses."""
     for _ in range(tries):
         try:
-            return decode(task, enc, n, tidy=tidy, deadline=deadline)
+            found = decode(task, enc, n, tidy=tidy, deadline=deadline)
+            if accept is None or accept(*found):
+                return found
+            raise NoRationalSchedule("the plan ends in an irrational state")
         except (NoRationalSchedule, RejectedModel) as exc:
             if isinstance(exc, RejectedModel):
                 rejected.append(str(exc))
@@ -289,6 +311,11 @@ def _decode_some_model(
             if enc.b.check([enc.end_literal(n)], remaining(deadline)) != "sat":
                 return None
     return None
+
+
+def _ends_rational(plan: Plan, report: ValidationReport) -> bool:
+    """Whether the state at the plan's end has rational values only."""
+    return rational_values(dict(report.final_state.values)) is not None
 
 
 def _unknown_status(enc: HappeningEncoder, deadline: float | None) -> tuple[str, str]:

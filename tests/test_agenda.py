@@ -46,7 +46,7 @@ def test_the_agenda_reaches_the_goal_in_several_searches_and_the_plan_validates(
     task = _task("nog-modified", "modified/nog/n06-t2")
     searches: list[ir.Task] = []
 
-    def stage(part: ir.Task, limit: float | None):
+    def stage(part: ir.Task, limit: float | None, rational_end: bool):
         searches.append(part)
         return plan_task(part, EncodingConfig(trim_plan=False), bounds=range(7))
 
@@ -82,7 +82,7 @@ def test_a_goal_of_one_group_is_left_to_the_complete_search() -> None:
     task = _task("nog-modified", "modified/nog/n03-t1")
     assert isinstance(task.goal, ir.And)
     one = replace(task, goal=task.goal.items[0])
-    assert run_agenda(one, lambda part, limit: None, lambda: None) == ([], None)
+    assert run_agenda(one, lambda part, limit, rational_end: None, lambda: None) == ([], None)
 
 
 def test_stages_are_joined_in_time_and_irrational_states_stop_the_agenda() -> None:
@@ -133,12 +133,12 @@ def test_each_search_is_trimmed_on_its_own_task() -> None:
     from smtplan_amao.plan_trim import _running_at_end
 
     task = _task("nog-original", "original/nog/n06-t4")
-    plain = plan_task(task, replace(AGENDA, trim_plan=False), bounds=range(31))
-    trimmed = plan_task(task, AGENDA, bounds=range(31))
+    plain = plan_task(task, AGENDA, bounds=range(31))  # agenda_trim_s = 0: not trimmed
+    trimmed = plan_task(task, replace(AGENDA, agenda_trim_s=1.0), bounds=range(31))
     assert plain.reason.startswith("goal agenda") and trimmed.reason.startswith("goal agenda")
     assert len(trimmed.plan.steps) < len(plain.plan.steps)
     report = validate(task, trimmed.plan)
-    assert report.valid and "trim" in trimmed.timings
+    assert report.valid and "trim" in trimmed.timings and "trim" not in plain.timings
     assert not _running_at_end(report)  # NoG: nothing moves once the rotations stop
 
 
@@ -152,7 +152,7 @@ def _one_happening_agenda(name: str) -> tuple[ir.Task, list[str], list, Plan | N
     task = load_task(fixtures / f"{name}-domain.pddl", fixtures / f"{name}-problem.pddl")
     tried: list[str] = []
 
-    def stage(part: ir.Task, limit: float | None):
+    def stage(part: ir.Task, limit: float | None, rational_end: bool):
         tried.append(" ".join(c.name for c in conjuncts(part.goal)))
         each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
         return plan_task(part, each, bounds=range(1), stage=True)
@@ -189,7 +189,7 @@ def test_a_group_that_already_holds_is_not_searched() -> None:
         wired_first = replace(task, init_true=frozenset({"(wired)"}), goal=ir.And(goal))
         tried: list[str] = []
 
-        def stage(part: ir.Task, limit: float | None, tried: list[str] = tried):
+        def stage(part: ir.Task, limit: float | None, rational_end: bool, tried: list[str] = tried):
             tried.append(" ".join(c.name for c in conjuncts(part.goal)))
             each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
             return plan_task(part, each, bounds=range(2), stage=True)
@@ -222,3 +222,45 @@ def test_the_search_for_a_rational_start_keeps_to_its_budget(monkeypatch) -> Non
     began = time.monotonic()
     assert agenda._rational_start(task, Plan([]), report) is None
     assert time.monotonic() - began < 5
+
+
+def test_a_negative_trimming_time_is_refused() -> None:
+    from smtplan_amao.errors import InputError
+
+    with pytest.raises(InputError, match="agenda_trim_s"):
+        EncodingConfig(agenda_trim_s=-1)
+    assert EncodingConfig(agenda_trim_s=0.5).agenda_trim_s == 0.5
+
+
+def test_a_search_with_groups_after_it_ends_in_a_rational_state() -> None:
+    """The one-happening plan of the fixture (go) ends after an event at sqrt(2) with
+    v = sqrt(2): a search that the next one must start from excludes it and finds the
+    rational plan of three happenings; the last search of an agenda keeps it."""
+    fixtures = ROOT / "tests/fixtures/agenda"
+    task = load_task(fixtures / "irrational-domain.pddl", fixtures / "irrational-problem.pddl")
+    each = EncodingConfig(actions_per_happening=1, trim_plan=False)
+    outcomes = [plan_task(task, each, bounds=range(4), stage=True, rational_end=r) for r in (0, 1)]
+    last, inner = outcomes
+    assert [s.action for s in last.plan.steps] == ["(go)"] and last.bound == 1
+    assert rational_values(dict(last.report.final_state.values)) is None
+    assert [s.action for s in inner.plan.steps] == ["(prepare)", "(steady)", "(shortcut)"]
+    assert rational_values(dict(inner.report.final_state.values)) is not None
+    assert validate(task, inner.plan).valid and validate(task, last.plan).valid
+
+
+def test_the_switch_lets_every_search_end_where_it_may(monkeypatch) -> None:
+    from smtplan_amao import planner
+
+    real, asked = planner.plan_task, []
+
+    def spy(*args, **kwargs):  # the searches of the agenda: is a rational end asked?
+        asked.append(args[10] if len(args) > 10 else kwargs.get("rational_end", False))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(planner, "plan_task", spy)
+    task = _task("nog-modified", "modified/nog/n06-t2")
+    for switch in (True, False):
+        asked.clear()
+        outcome = real(task, replace(AGENDA, agenda_rational_ends=switch), bounds=range(31))
+        assert outcome.reason == f"goal agenda: {len(asked)} searches" and len(asked) > 1
+        assert asked[-1] is False and set(asked[:-1]) == {switch}
