@@ -16,11 +16,11 @@ validated as a whole on the task as written.
 Order: a group written by fewer operators first (the goal on a link that fewer joints
 move is reached first, and the later rotations of the joints below it leave it alone);
 ties in the goal's order. The agenda is satisficing (the plan's happenings are not the
-least number). A search starts from rational values: a search with groups after it is
-asked for a plan that ends in a rational state (the caller's ``stage`` excludes models
-whose plans end after an irrational crossing, MCUA); when one still does (that switch
-off), the next one starts at the world's first happening with rational values (a link
-that came to rest), if there is one among the next few. A group whose search fails
+least number). A search starts from rational values: after an irrational crossing
+(MCUA) the next one starts at the world's first happening with rational values (a link
+that came to rest), if there is one among the next few; a search with groups after it
+is given that test for its plans (the caller's ``stage`` excludes the models whose plans
+fail it and asks the solver again). A group whose search fails
 within its bound or its share of the time is tried again after the others; when the
 last one fails, the agenda starts again with it first (a couple of times); when that
 fails too, or no rational start is found, the caller runs the complete search.
@@ -47,9 +47,10 @@ RATIONAL_BUDGET_S = 2.0  # ... and seconds: after irrational crossings every ste
 # world is sympy arithmetic on nested radicals, one step of which can take minutes
 MIN_SHARE_S = 2.0  # a search's least share of the time before its group is postponed
 RESTARTS = 2  # times the agenda starts again with the group that failed last first
-# a search of one stage's task (task, seconds, whether its plan must end in a rational
-# state): an Outcome
-Stage = Callable[[ir.Task, float | None, bool], Any]
+Accept = Callable[[Plan, ValidationReport], bool]  # may the next search start after it?
+# a search of one stage's task (task, seconds, the test its plan must pass, or None for
+# the last search): an Outcome
+Stage = Callable[[ir.Task, float | None, Accept | None], Any]
 
 
 def goal_groups(task: ir.Task) -> list[tuple[ir.Condition, ...]]:
@@ -156,8 +157,9 @@ def _run_order(
             break
         goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
-        # a search with groups after it must end where the next one can start
-        out = stage(part, _share(left, len(todo) + (1 if again else 0)), len(todo) > 1)
+        starts = _Starts(part)  # a search with groups after it must end where one can start
+        accept = starts.accept if len(todo) > 1 else None
+        out = stage(part, _share(left, len(todo) + (1 if again else 0)), accept)
         if out.status != "plan" or out.plan is None or out.report is None:
             if len(todo) == 1 or postponed == len(groups):
                 return [], None, todo[0]
@@ -171,7 +173,7 @@ def _run_order(
         reached.append(todo.pop(0))
         if not todo:
             break
-        rational = _rational_start(part, out.plan, report)
+        rational = starts(out.plan, report)
         if rational is None:
             return [], None, None
         wait, state = rational
@@ -197,6 +199,25 @@ def _share(left: float | None, searches: int) -> float | None:
     if left is None or searches <= 1:
         return left
     return min(left, max(MIN_SHARE_S, left / searches))
+
+
+class _Starts:
+    """Where the next search may start after each plan of one search (see
+    :func:`_rational_start`), found once per plan: the search's test of its models and
+    the agenda ask for the same plan, and after an irrational end it is a simulation."""
+
+    def __init__(self, part: ir.Task) -> None:
+        self.part = part
+        self.found: dict[tuple, tuple[Fraction, State] | None] = {}
+
+    def __call__(self, plan: Plan, report: ValidationReport) -> tuple[Fraction, State] | None:
+        key = (tuple((s.time, s.action) for s in plan.steps), plan.end_time)
+        if key not in self.found:
+            self.found[key] = _rational_start(self.part, plan, report)
+        return self.found[key]
+
+    def accept(self, plan: Plan, report: ValidationReport) -> bool:
+        return self(plan, report) is not None
 
 
 def _rational_start(

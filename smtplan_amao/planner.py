@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from . import ir
-from .agenda import rational_values, run_agenda
+from .agenda import run_agenda
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode, tidy_times
 from .deepen import BoundRecord, deepen, remaining
@@ -78,7 +78,7 @@ def plan_task(
     on_bound: Any = None,
     measure: bool = False,
     stage: bool = False,
-    rational_end: bool = False,
+    accept: Any = None,
 ) -> Outcome:
     """Deepen, decode and validate; see :func:`_plan_task`. The validator simulates the
     whole task, the cone of influence only what reaches the goal: when a part the cone
@@ -86,7 +86,7 @@ def plan_task(
     made the validator reject every model, the search starts again with all of it."""
     deadline = None if time_limit is None else time.time() + time_limit
     share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
-    search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage, rational_end)
+    search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage, accept)
     if config.goal_agenda and target_of(optimize, task) is None and emit_dir is None:
         reached = _plan_agenda(task, config, search, deadline)
         if reached is not None:
@@ -125,9 +125,9 @@ def _plan_agenda(
         if search.on_bound is not None:
             search.on_bound(record)
 
-    def stage(part: ir.Task, limit: float | None, rational_end: bool) -> Outcome:
+    def stage(part: ir.Task, limit: float | None, accept: Any) -> Outcome:
         searches[0] += 1
-        rational_end = rational_end and config.agenda_rational_ends
+        accept = accept if config.agenda_rational_ends else None
         try:
             return plan_task(
                 part,
@@ -140,7 +140,7 @@ def _plan_agenda(
                 labelled,
                 search.measure,
                 True,
-                rational_end,
+                accept,
             )
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))
@@ -173,8 +173,8 @@ class Search:
     measure: bool
     stage: bool = False  # a goal agenda's search: no reachability analysis, no tidying,
     # trimmed at rest on its own task (``agenda_trim_s``)
-    rational_end: bool = False  # ... whose plan must end in a rational state (the next
-    # search starts there): a model whose plan does not is excluded like a rejected one
+    accept: Any = None  # ... whose plan must pass ``accept(plan, report)`` (the next
+    # search must be able to start after it): a model whose plan does not is excluded
 
 
 def _plan_task(
@@ -222,9 +222,8 @@ def _plan_task(
         n = result.bound
         start = time.perf_counter()
         seen = len(out.rejected)
-        accept = _ends_rational if search.rational_end else None
         decoded = _decode_some_model(
-            task, enc, n, deadline, out.rejected, not search.stage, accept=accept
+            task, enc, n, deadline, out.rejected, not search.stage, accept=search.accept
         )
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
@@ -297,7 +296,7 @@ def _decode_some_model(
             found = decode(task, enc, n, tidy=tidy, deadline=deadline)
             if accept is None or accept(*found):
                 return found
-            raise NoRationalSchedule("the plan ends in an irrational state")
+            raise NoRationalSchedule("no search can start after the plan (irrational state)")
         except (NoRationalSchedule, RejectedModel) as exc:
             if isinstance(exc, RejectedModel):
                 rejected.append(str(exc))
@@ -311,11 +310,6 @@ def _decode_some_model(
             if enc.b.check([enc.end_literal(n)], remaining(deadline)) != "sat":
                 return None
     return None
-
-
-def _ends_rational(plan: Plan, report: ValidationReport) -> bool:
-    """Whether the state at the plan's end has rational values only."""
-    return rational_values(dict(report.final_state.values)) is not None
 
 
 def _unknown_status(enc: HappeningEncoder, deadline: float | None) -> tuple[str, str]:

@@ -46,7 +46,7 @@ def test_the_agenda_reaches_the_goal_in_several_searches_and_the_plan_validates(
     task = _task("nog-modified", "modified/nog/n06-t2")
     searches: list[ir.Task] = []
 
-    def stage(part: ir.Task, limit: float | None, rational_end: bool):
+    def stage(part: ir.Task, limit: float | None, accept):
         searches.append(part)
         return plan_task(part, EncodingConfig(trim_plan=False), bounds=range(7))
 
@@ -82,7 +82,7 @@ def test_a_goal_of_one_group_is_left_to_the_complete_search() -> None:
     task = _task("nog-modified", "modified/nog/n03-t1")
     assert isinstance(task.goal, ir.And)
     one = replace(task, goal=task.goal.items[0])
-    assert run_agenda(one, lambda part, limit, rational_end: None, lambda: None) == ([], None)
+    assert run_agenda(one, lambda part, limit, accept: None, lambda: None) == ([], None)
 
 
 def test_stages_are_joined_in_time_and_irrational_states_stop_the_agenda() -> None:
@@ -152,7 +152,7 @@ def _one_happening_agenda(name: str) -> tuple[ir.Task, list[str], list, Plan | N
     task = load_task(fixtures / f"{name}-domain.pddl", fixtures / f"{name}-problem.pddl")
     tried: list[str] = []
 
-    def stage(part: ir.Task, limit: float | None, rational_end: bool):
+    def stage(part: ir.Task, limit: float | None, accept):
         tried.append(" ".join(c.name for c in conjuncts(part.goal)))
         each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
         return plan_task(part, each, bounds=range(1), stage=True)
@@ -189,7 +189,7 @@ def test_a_group_that_already_holds_is_not_searched() -> None:
         wired_first = replace(task, init_true=frozenset({"(wired)"}), goal=ir.And(goal))
         tried: list[str] = []
 
-        def stage(part: ir.Task, limit: float | None, rational_end: bool, tried: list[str] = tried):
+        def stage(part: ir.Task, limit: float | None, accept, tried: list[str] = tried):
             tried.append(" ".join(c.name for c in conjuncts(part.goal)))
             each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
             return plan_task(part, each, bounds=range(2), stage=True)
@@ -232,15 +232,48 @@ def test_a_negative_trimming_time_is_refused() -> None:
     assert EncodingConfig(agenda_trim_s=0.5).agenda_trim_s == 0.5
 
 
-def test_a_search_with_groups_after_it_ends_in_a_rational_state() -> None:
-    """The one-happening plan of the fixture (go) ends after an event at sqrt(2) with
-    v = sqrt(2): a search that the next one must start from excludes it and finds the
-    rational plan of three happenings; the last search of an agenda keeps it."""
+def _irrational(halt: bool) -> ir.Task:
+    """The fixture whose plan (go) ends in an irrational state, with or without the event
+    that brings the world to rest at rational values soon after."""
     fixtures = ROOT / "tests/fixtures/agenda"
     task = load_task(fixtures / "irrational-domain.pddl", fixtures / "irrational-problem.pddl")
+    if halt:
+        return task
+    return replace(task, events=tuple(e for e in task.events if e.name != "(halt)"))
+
+
+def test_the_next_search_may_start_where_the_world_comes_to_rest() -> None:
+    """After go and an end at 3/2 the state is irrational; with halt the world left to
+    itself reaches x = 2, v = 0 (at an irrational instant, offered just after it), where
+    the next search may start, so a search's test accepts that plan; without halt not."""
+    from smtplan_amao.agenda import _Starts
+
+    plan = Plan([PlanStep(Fraction(0), "(go)")], Fraction(3, 2))
+    for halt in (True, False):
+        task = _irrational(halt)
+        report = validate(task, plan)
+        assert report.valid and rational_values(dict(report.final_state.values)) is None
+        starts = _Starts(task)
+        assert starts.accept(plan, report) is halt
+        if halt:
+            wait, state = starts(plan, report)
+            assert wait > 0 and state.values == {"(x)": 2, "(v)": 0}
+
+
+def test_a_search_with_groups_after_it_ends_in_a_rational_state() -> None:
+    """The one-happening plan of the fixture (go) ends after an event at sqrt(2) with
+    v = sqrt(2): a search whose plans must end in a rational state excludes it and finds
+    the rational plan of three happenings; without the test (the last search of an
+    agenda) it is kept."""
+    task = _irrational(halt=False)  # the plan's end then decides
     each = EncodingConfig(actions_per_happening=1, trim_plan=False)
-    outcomes = [plan_task(task, each, bounds=range(4), stage=True, rational_end=r) for r in (0, 1)]
-    last, inner = outcomes
+
+    def rational(plan: Plan, report) -> bool:
+        return rational_values(dict(report.final_state.values)) is not None
+
+    last, inner = [
+        plan_task(task, each, bounds=range(4), stage=True, accept=a) for a in (None, rational)
+    ]
     assert [s.action for s in last.plan.steps] == ["(go)"] and last.bound == 1
     assert rational_values(dict(last.report.final_state.values)) is None
     assert [s.action for s in inner.plan.steps] == ["(prepare)", "(steady)", "(shortcut)"]
@@ -253,8 +286,8 @@ def test_the_switch_lets_every_search_end_where_it_may(monkeypatch) -> None:
 
     real, asked = planner.plan_task, []
 
-    def spy(*args, **kwargs):  # the searches of the agenda: is a rational end asked?
-        asked.append(args[10] if len(args) > 10 else kwargs.get("rational_end", False))
+    def spy(*args, **kwargs):  # the searches of the agenda: is their plans' end tested?
+        asked.append((args[10] if len(args) > 10 else kwargs.get("accept")) is not None)
         return real(*args, **kwargs)
 
     monkeypatch.setattr(planner, "plan_task", spy)
