@@ -54,7 +54,7 @@ class EncodingConfig:
     agenda_wait_points: int = 8  # ... each with at most this many waiting points
     agenda_wait_s: float = 1.0  # ... found in at most this many seconds of simulation
     agenda_trim_s: float = 0.0  # ... each plan trimmed for at most this long (0: not at all)
-    agenda_rational_ends: bool = True  # ... each but the last ending in a rational state
+    agenda_rational_ends: bool = True  # ... each but the last ending where the next can start
     lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
