@@ -25,6 +25,7 @@ comparison keeps its sign on both pieces of the interval (before and after the j
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -65,12 +66,15 @@ def find_wraps(task: ir.Task, field: dict[str, Poly], max_degree: int) -> dict[s
         for name in effect_writes(ev.effects):
             writers.setdefault(name, []).append(ev)
     rate_reads = {v for p in task.processes for r in p.rates for v in r.rate.variables()}
+    mixed = _mixed_reads(task)
     found: dict[str, Wrap] = {}
     for x in sorted(field):
-        if x in rate_reads or tau_degree(trajectory(Poly.var(x), field, max_degree)) != 1:
+        if x in rate_reads or x in mixed:
+            continue
+        if tau_degree(trajectory(Poly.var(x), field, max_degree)) != 1:
             continue
         wrap = _wrap_of(x, writers.get(x, []))
-        if wrap and _single_reads(task, x) and _tokens_private(task, wrap):
+        if wrap and _tokens_private(task, wrap):
             found[x] = wrap
     return found
 
@@ -155,14 +159,14 @@ def _root(expr: Poly, x: str) -> Fraction | None:
     return -(expr - Poly.var(x) * slope).constant_value() / slope
 
 
-def _single_reads(task: ir.Task, x: str) -> bool:
-    conds = [o.precondition for o in (*task.processes, *task.events)]
-    return all(
-        _root(c.expr, x) is not None
-        for cond in conds
-        for c in compares_in(cond)
-        if x in c.expr.variables()
-    )
+def _mixed_reads(task: ir.Task) -> set[str]:
+    """The fluents some process or event comparison reads other than as ``a * x + c``
+    (beside other fluents, or not linearly): those cannot wrap inside an interval."""
+    out: set[str] = set()
+    for op in (*task.processes, *task.events):
+        for c in compares_in(op.precondition):
+            out.update(x for x in c.expr.variables() if _root(c.expr, x) is None)
+    return out
 
 
 def _tokens_private(task: ir.Task, wrap: Wrap) -> bool:
@@ -206,6 +210,7 @@ def _flips_tokens(ev: ir.GroundEvent, tokens: frozenset[tuple[str, bool]]) -> bo
     return parsed is not None and parsed.tokens == tokens
 
 
+@functools.lru_cache(maxsize=4096)  # a goal agenda's searches ask again for each cone
 def transparent(cmp: ir.Compare, wrap: Wrap, direction: str, of_event: bool) -> bool:
     """Whether ``cmp`` (linear in the wrap fluent alone) cannot notice one wrap."""
     root = _root(cmp.expr, wrap.fluent)
