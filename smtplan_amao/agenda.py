@@ -36,7 +36,7 @@ from typing import Any
 from . import ir
 from .encode_cone import cond_vars, writes
 from .encode_wait import empty_run, waiting_points
-from .evaluate import State, holds
+from .evaluate import State, UndefinedFluent, holds
 from .plan import Plan
 from .simplify import conjuncts
 from .timebox import Expired, timebox
@@ -187,7 +187,10 @@ def _holding(todo: list[Group], reached: list[Group], state: State) -> list[Grou
     so none is run. In order: a later group reached early changes every later search."""
     out: list[Group] = []
     for group in todo:
-        if not holds(ir.And(tuple(c for g in [*reached, *out, group] for c in g)), state):
+        try:
+            if not holds(ir.And(tuple(c for g in [*reached, *out, group] for c in g)), state):
+                break
+        except UndefinedFluent:  # a fluent without a value yet: the search may assign it
             break
         out.append(group)
     return out

@@ -297,3 +297,16 @@ def test_the_switch_lets_every_search_end_where_it_may(monkeypatch) -> None:
         outcome = real(task, replace(AGENDA, agenda_rational_ends=switch), bounds=range(31))
         assert outcome.reason == f"goal agenda: {len(asked)} searches" and len(asked) > 1
         assert asked[-1] is False and set(asked[:-1]) == {switch}
+
+
+def test_a_group_reading_a_fluent_without_a_value_is_searched() -> None:
+    """A goal over a fluent that has no value yet does not hold (an action may assign
+    it later): the agenda searches for it instead of failing on the reading."""
+    from smtplan_amao.agenda import _holding
+    from smtplan_amao.evaluate import State, compares_in
+
+    task = _irrational(halt=True)
+    (at_least_one,) = [c for e in task.events for c in compares_in(e.precondition)][:1]
+    group = (at_least_one,)  # (>= (x) 1)
+    assert _holding([group], [], State(frozenset(), {})) == []
+    assert _holding([group], [], State(frozenset(), {"(x)": Fraction(2)})) == [group]
