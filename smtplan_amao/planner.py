@@ -135,12 +135,10 @@ def _plan_agenda(
                 search.backend,
                 cap,
                 limit,
-                None,
-                False,
-                labelled,
-                search.measure,
-                True,
-                accept,
+                on_bound=labelled,
+                measure=search.measure,
+                stage=True,
+                accept=accept,
             )
         except (RejectedModel, NoRationalSchedule) as exc:
             return Outcome("solver-unknown", reason=str(exc))

@@ -287,7 +287,7 @@ def test_the_switch_lets_every_search_end_where_it_may(monkeypatch) -> None:
     real, asked = planner.plan_task, []
 
     def spy(*args, **kwargs):  # the searches of the agenda: is their plans' end tested?
-        asked.append((args[10] if len(args) > 10 else kwargs.get("accept")) is not None)
+        asked.append(kwargs.get("accept") is not None)
         return real(*args, **kwargs)
 
     monkeypatch.setattr(planner, "plan_task", spy)
