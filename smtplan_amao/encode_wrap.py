@@ -25,7 +25,6 @@ comparison keeps its sign on both pieces of the interval (before and after the j
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -210,7 +209,6 @@ def _flips_tokens(ev: ir.GroundEvent, tokens: frozenset[tuple[str, bool]]) -> bo
     return parsed is not None and parsed.tokens == tokens
 
 
-@functools.lru_cache(maxsize=4096)  # a goal agenda's searches ask again for each cone
 def transparent(cmp: ir.Compare, wrap: Wrap, direction: str, of_event: bool) -> bool:
     """Whether ``cmp`` (linear in the wrap fluent alone) cannot notice one wrap."""
     root = _root(cmp.expr, wrap.fluent)
