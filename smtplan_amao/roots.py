@@ -237,13 +237,13 @@ def _rational_quadratic(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Num] |
     disc = c1 * c1 - 4 * c2 * c0
     if disc < 0:
         return []
-    root = _fraction_sqrt(disc)
+    root = fraction_sqrt(disc)
     if root is None:
         return None
     return _sorted_distinct([(-c1 - root) / (2 * c2), (-c1 + root) / (2 * c2)])
 
 
-def _fraction_sqrt(x: Fraction) -> Fraction | None:
+def fraction_sqrt(x: Fraction) -> Fraction | None:
     num, den = sympy.integer_nthroot(x.numerator, 2), sympy.integer_nthroot(x.denominator, 2)
     if num[1] and den[1]:
         return Fraction(int(num[0]), int(den[0]))
@@ -271,12 +271,3 @@ def _sorted_distinct(values: list[Num]) -> list[Num]:
             continue
         ordered.insert(pos, v)
     return ordered
-
-
-def roots_in(coeffs: Coeffs, low: Num, high: Num | None) -> list[Num]:
-    """Distinct real roots ``r`` with ``low < r <= high`` (``high=None``: unbounded)."""
-    return [
-        r
-        for r in real_roots(coeffs)
-        if compare(r, low) > 0 and (high is None or compare(r, high) <= 0)
-    ]

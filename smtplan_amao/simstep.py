@@ -19,7 +19,8 @@ from .evaluate import ExactSigns, State, compares_in, exact_signs, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, check_reads, trajectories
 from .gates import open_ops
 from .poly import Poly
-from .roots import Num, compare, exact_sign, normalize, roots_in
+from .roots import Num, compare, exact_sign, normalize
+from .roots_window import roots_in
 
 MAX_SETTLE = 10
 

@@ -4,15 +4,17 @@ from fractions import Fraction
 
 import pytest
 import sympy
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smtplan_amao.roots import (
     compare,
     exact_sign,
     normalize,
     real_roots,
-    roots_in,
     sign_after,
 )
+from smtplan_amao.roots_window import roots_in
 
 F = Fraction
 _T = sympy.Symbol("t")
@@ -124,3 +126,48 @@ def test_exact_sign_of_crootof_against_radical():
     poly = sympy.minimal_polynomial(radical, z)
     assert exact_sign(sympy.CRootOf(poly, 1) - radical) == 0
     assert exact_sign(sympy.CRootOf(poly, 0) - radical) == -1
+
+
+def _filtered(coeffs, low, high):
+    """roots_in's definition: the real roots, then the window."""
+    return [
+        r
+        for r in real_roots(coeffs)
+        if compare(r, low) > 0 and (high is None or compare(r, high) <= 0)
+    ]
+
+
+_RATIONAL = st.fractions(min_value=-20, max_value=20, max_denominator=12)
+
+
+@settings(max_examples=150, deadline=None)
+@given(_RATIONAL, _RATIONAL, _RATIONAL.filter(bool), _RATIONAL, st.none() | _RATIONAL)
+def test_roots_in_rational_quadratic_as_defined(c0, c1, c2, low, high):
+    """The surd path (decided in rationals) keeps exactly the roots of the window."""
+    got = roots_in([c0, c1, c2], low, high)
+    want = _filtered([c0, c1, c2], low, high)
+    assert len(got) == len(want)
+    assert all(compare(a, b) == 0 for a, b in zip(got, want, strict=True))
+
+
+@settings(max_examples=60, deadline=None)
+@given(_RATIONAL, _RATIONAL, _RATIONAL, _RATIONAL.filter(bool), _RATIONAL, st.none() | _RATIONAL)
+def test_roots_in_irrational_quadratic_as_defined(a, b, c1, c2, low, high):
+    """Coefficients in Q(sqrt 2): enclosures decide the window before any expansion."""
+    c0 = sympy.Rational(a.numerator, a.denominator) + b * sympy.sqrt(2)
+    if b == 0:
+        c0 = a
+    got = roots_in([c0, c1, c2], low, high)
+    want = _filtered([c0, c1, c2], low, high)
+    assert len(got) == len(want)
+    assert all(compare(x, y) == 0 for x, y in zip(got, want, strict=True))
+
+
+def test_roots_in_window_keeps_the_irrational_root_inside():
+    # tau^2 - 2 on (0, 2]: sqrt(2) only, exact; on (0, 1] none
+    assert roots_in([F(-2), F(0), F(1)], F(0), F(2)) == [sympy.sqrt(2)]
+    assert roots_in([F(-2), F(0), F(1)], 0, F(1)) == []
+    # the same with a negative leading coefficient (roots reversed before the window)
+    assert roots_in([F(2), F(0), F(-1)], F(-2), None) == [-sympy.sqrt(2), sympy.sqrt(2)]
+    shifted = [sympy.sqrt(2), F(0), F(-1)]  # sqrt(2) - tau^2: roots +-2**(1/4)
+    assert roots_in(shifted, F(0), None) == [normalize(sympy.root(2, 4))]
