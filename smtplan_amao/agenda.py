@@ -38,9 +38,10 @@ from .encode_cone import cond_vars, writes
 from .encode_wait import empty_run, waiting_points
 from .evaluate import State, UndefinedFluent, holds
 from .plan import Plan
+from .roots import compare
 from .simplify import conjuncts
 from .timebox import Expired, timebox
-from .trace import ValidationReport
+from .trace import Checkpoint, ValidationReport
 
 RATIONAL_LOOKAHEAD = 8  # happenings of the world searched for a rational state
 RATIONAL_BUDGET_S = 2.0  # ... and seconds: after irrational crossings every step of the
@@ -238,7 +239,7 @@ def _rational_start(
     steps = len(report.happenings) + RATIONAL_LOOKAHEAD
     try:
         with timebox(RATIONAL_BUDGET_S):  # the simulation's own budget is per step
-            later = empty_run(part, steps, plan, RATIONAL_BUDGET_S)
+            later = empty_run(part, steps, plan, RATIONAL_BUDGET_S, _last_checkpoint(report))
             points = waiting_points(part, RATIONAL_LOOKAHEAD, later, after=end) if later else []
     except Expired:
         return None
@@ -246,3 +247,11 @@ def _rational_start(
         return None
     at, found = points[0]  # the waiting points' values are rational
     return at - end, found
+
+
+def _last_checkpoint(report: ValidationReport) -> Checkpoint | None:
+    """The validation's checkpoint at the plan's last steps: the world after the plan
+    is simulated on from there, not from the start again."""
+    last = report.plan.steps[-1].time if report.plan.steps else None
+    points = [p for p in report.checkpoints if last is not None and compare(p.instant, last) == 0]
+    return points[-1] if points else None

@@ -32,6 +32,7 @@ from .encode_terms import SymState, smt_name
 from .evaluate import State
 from .plan import Plan
 from .roots import compare, to_float
+from .trace import Checkpoint
 from .validate import ValidationReport, simulate
 
 Term = Any
@@ -42,17 +43,25 @@ BUDGET_S = 5.0  # the simulation stops at its first happening after this (slow e
 
 
 def empty_run(
-    task: ir.Task, limit: int, plan: Plan | None = None, budget_s: float | None = None
+    task: ir.Task,
+    limit: int,
+    plan: Plan | None = None,
+    budget_s: float | None = None,
+    resume: Checkpoint | None = None,
 ) -> ValidationReport | None:
     """The empty plan (or the world after ``plan``'s steps) simulated to its first
     ``limit`` happenings after time 0 (within ``budget_s`` seconds, by default
-    :data:`BUDGET_S`); None without waiting points or processes."""
+    :data:`BUDGET_S`); None without waiting points or processes. ``resume``: a
+    checkpoint of ``plan``'s own validation at its last steps (the run before them is
+    not simulated again)."""
     if limit <= 0 or not task.processes:
         return None
     steps = [] if plan is None else list(plan.steps)
     budget = time.monotonic() + (BUDGET_S if budget_s is None else budget_s)
     run = Plan(steps, end_time=HORIZON)
-    return simulate(task, run, max_happenings=len(steps) + limit + 1, deadline=budget)
+    return simulate(
+        task, run, max_happenings=len(steps) + limit + 1, deadline=budget, resume=resume
+    )
 
 
 def waiting_points(

@@ -310,3 +310,33 @@ def test_a_group_reading_a_fluent_without_a_value_is_searched() -> None:
     group = (at_least_one,)  # (>= (x) 1)
     assert _holding([group], [], State(frozenset(), {})) == []
     assert _holding([group], [], State(frozenset(), {"(x)": Fraction(2)})) == [group]
+
+
+def test_the_world_after_a_plan_is_simulated_on_from_its_last_steps(monkeypatch) -> None:
+    """The search for a rational start resumes the plan's own validation at its last
+    steps (go at 1/2, after prepare at 0) instead of simulating the plan again, and
+    finds the same start as the simulation from time 0."""
+    from smtplan_amao import agenda
+
+    task = _irrational(halt=True)
+    steps = [PlanStep(Fraction(0), "(prepare)"), PlanStep(Fraction(1, 2), "(go)")]
+    plan = Plan(steps, Fraction(2))
+    report = validate(task, plan)
+    assert report.valid and rational_values(dict(report.final_state.values)) is None
+    checkpoint = agenda._last_checkpoint(report)
+    assert checkpoint is not None and checkpoint.instant == Fraction(1, 2)
+    from smtplan_amao import encode_wait
+
+    given, simulate = [], encode_wait.simulate
+
+    def spy(*args, **kwargs):
+        given.append(kwargs.get("resume"))
+        return simulate(*args, **kwargs)
+
+    monkeypatch.setattr(encode_wait, "simulate", spy)
+    resumed = agenda._rational_start(task, plan, report)
+    assert given == [checkpoint]
+    monkeypatch.setattr(agenda, "_last_checkpoint", lambda report: None)
+    again = agenda._rational_start(task, plan, report)
+    assert resumed is not None and resumed == again
+    assert resumed[1].values == {"(x)": 2, "(v)": 0}
