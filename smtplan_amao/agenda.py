@@ -44,8 +44,11 @@ from .timebox import Expired, timebox
 from .trace import Checkpoint, ValidationReport
 
 RATIONAL_LOOKAHEAD = 8  # happenings of the world searched for a rational state
-RATIONAL_BUDGET_S = 2.0  # ... and seconds: after irrational crossings every step of the
-# world is sympy arithmetic on nested radicals, one step of which can take minutes
+RATIONAL_BUDGET_S = 1.0  # ... and seconds: after irrational crossings every step of the
+# world is sympy arithmetic on nested radicals, one step of which can take minutes (on
+# 16 MCUA problems of 12 links, tasks 1-3 and 5, each of the 9 lookaheads that found a
+# start after an irrational end took at most 0.45 s; 16 of the 30 that found none ran
+# to the box, 2 s then)
 MIN_SHARE_S = 2.0  # a search's least share of the time before its group is postponed
 RESTARTS = 2  # times the agenda starts again with the group that failed last first
 Accept = Callable[[Plan, ValidationReport], bool]  # may the next search start after it?
