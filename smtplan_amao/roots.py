@@ -20,6 +20,7 @@ discriminant; higher degree with irrational coefficients goes through the norm
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
@@ -27,12 +28,18 @@ from typing import Any
 from .errors import UnsupportedFeature
 from .interval_sign import interval_sign
 
+SYMPY_CACHE_SIZE = 20000
+
 
 class _LazySympy:
     """sympy, imported on first use: most plans (every linear one) never need it, and
     its import is a third of the planner's start-up time."""
 
     def __getattr__(self, name: str) -> Any:
+        # sympy's caches hold 1000 results by default; an MCUA simulation expands the
+        # same radicals across many more (read once, at sympy's import; a value the
+        # user set is kept)
+        os.environ.setdefault("SYMPY_CACHE_SIZE", str(SYMPY_CACHE_SIZE))
         import sympy as module
 
         globals()["sympy"] = module

@@ -171,3 +171,25 @@ def test_roots_in_window_keeps_the_irrational_root_inside():
     assert roots_in([F(2), F(0), F(-1)], F(-2), None) == [-sympy.sqrt(2), sympy.sqrt(2)]
     shifted = [sympy.sqrt(2), F(0), F(-1)]  # sqrt(2) - tau^2: roots +-2**(1/4)
     assert roots_in(shifted, F(0), None) == [normalize(sympy.root(2, 4))]
+
+
+def test_sympy_is_imported_with_a_larger_cache() -> None:
+    """The planner's first use of sympy sets its cache size (unless the user did)."""
+    import os
+    import subprocess
+    import sys
+
+    from smtplan_amao.roots import SYMPY_CACHE_SIZE
+
+    probe = (
+        "from smtplan_amao.roots import real_roots\n"
+        "from fractions import Fraction as F\n"
+        "real_roots([F(-2), F(0), F(1), F(1)])\n"
+        "import sympy.core.cache as c; print(c.SYMPY_CACHE_SIZE)"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "SYMPY_CACHE_SIZE"}
+    out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True)
+    assert out.stdout.split() == [str(SYMPY_CACHE_SIZE)]
+    env["SYMPY_CACHE_SIZE"] = "500"
+    out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True)
+    assert out.stdout.split() == ["500"]
