@@ -255,6 +255,6 @@ def _rational_start(
 def _last_checkpoint(report: ValidationReport) -> Checkpoint | None:
     """The validation's checkpoint at the plan's last steps: the world after the plan
     is simulated on from there, not from the start again."""
-    last = report.plan.steps[-1].time if report.plan.steps else None
+    last = max((s.time for s in report.plan.steps), default=None)  # (steps in any order)
     points = [p for p in report.checkpoints if last is not None and compare(p.instant, last) == 0]
     return points[-1] if points else None

@@ -34,7 +34,8 @@ def roots_in(coeffs: Coeffs, low: Num, high: Num | None) -> list[Num]:
     c = strip(coeffs)
     low, high = normalize(low), None if high is None else normalize(high)
     bounds = [low] if high is None else [low, high]
-    if len(c) == 3 and all(isinstance(x, Fraction) for x in (*c, *bounds)):
+    rational = all(isinstance(x, Fraction) for x in c)
+    if len(c) == 3 and rational and all(isinstance(x, Fraction) for x in bounds):
         surds = _surd_roots(c[0], c[1], c[2])
         if surds is not None:  # decided in rationals; sympy only for the roots kept
             return [
@@ -43,7 +44,7 @@ def roots_in(coeffs: Coeffs, low: Num, high: Num | None) -> list[Num]:
                 if _surd_sign(p - low, q, d) > 0
                 and (high is None or _surd_sign(p - high, q, d) <= 0)
             ]
-    if len(c) == 3 and not is_exact_zero(c[0]):
+    if len(c) == 3 and not rational and not is_exact_zero(c[0]):
         kept = _quadratic_in(c[0], c[1], c[2], low, high)
         if kept is not None:
             return kept

@@ -314,12 +314,12 @@ def test_a_group_reading_a_fluent_without_a_value_is_searched() -> None:
 
 def test_the_world_after_a_plan_is_simulated_on_from_its_last_steps(monkeypatch) -> None:
     """The search for a rational start resumes the plan's own validation at its last
-    steps (go at 1/2, after prepare at 0) instead of simulating the plan again, and
-    finds the same start as the simulation from time 0."""
+    steps (go at 1/2, after prepare at 0, written first) instead of simulating the plan
+    again, and finds the same start as the simulation from time 0."""
     from smtplan_amao import agenda
 
     task = _irrational(halt=True)
-    steps = [PlanStep(Fraction(0), "(prepare)"), PlanStep(Fraction(1, 2), "(go)")]
+    steps = [PlanStep(Fraction(1, 2), "(go)"), PlanStep(Fraction(0), "(prepare)")]
     plan = Plan(steps, Fraction(2))
     report = validate(task, plan)
     assert report.valid and rational_values(dict(report.final_state.values)) is None
