@@ -230,7 +230,7 @@ def _in_field(x: Num, theta: Any, y: Any) -> Any:
 
 def _rational_coeff_roots(c: list[Fraction]) -> list[Num]:
     if len(c) == 3:
-        rational = _rational_quadratic(c[0], c[1], c[2])
+        rational = rational_quadratic(c[0], c[1], c[2])
         if rational is not None:
             return rational
     tau = sympy.Symbol(_TAU_NAME)
@@ -239,18 +239,18 @@ def _rational_coeff_roots(c: list[Fraction]) -> list[Num]:
     return _sorted_distinct([normalize(r) for r in roots])
 
 
-def _rational_quadratic(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Num] | None:
+def rational_quadratic(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Num] | None:
     """Roots when the discriminant is a rational square (else None: irrational)."""
     disc = c1 * c1 - 4 * c2 * c0
     if disc < 0:
         return []
-    root = fraction_sqrt(disc)
+    root = _fraction_sqrt(disc)
     if root is None:
         return None
     return _sorted_distinct([(-c1 - root) / (2 * c2), (-c1 + root) / (2 * c2)])
 
 
-def fraction_sqrt(x: Fraction) -> Fraction | None:
+def _fraction_sqrt(x: Fraction) -> Fraction | None:
     num, den = sympy.integer_nthroot(x.numerator, 2), sympy.integer_nthroot(x.denominator, 2)
     if num[1] and den[1]:
         return Fraction(int(num[0]), int(den[0]))

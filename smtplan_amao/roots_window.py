@@ -21,9 +21,9 @@ from .roots import (
     Num,
     compare,
     exact_sign,
-    fraction_sqrt,
     is_exact_zero,
     normalize,
+    rational_quadratic,
     real_roots,
     strip,
 )
@@ -36,14 +36,14 @@ def roots_in(coeffs: Coeffs, low: Num, high: Num | None) -> list[Num]:
     bounds = [low] if high is None else [low, high]
     rational = all(isinstance(x, Fraction) for x in c)
     if len(c) == 3 and rational and all(isinstance(x, Fraction) for x in bounds):
-        surds = _surd_roots(c[0], c[1], c[2])
-        if surds is not None:  # decided in rationals; sympy only for the roots kept
-            return [
-                _surd_number(p, q, d)
-                for p, q, d in surds
-                if _surd_sign(p - low, q, d) > 0
-                and (high is None or _surd_sign(p - high, q, d) <= 0)
-            ]
+        exact = rational_quadratic(c[0], c[1], c[2])
+        if exact is not None:  # no root, or rational ones
+            return [r for r in exact if r > low and (high is None or r <= high)]
+        return [  # irrational: decided in rationals; sympy only for the roots kept
+            _surd_number(p, q, d)
+            for p, q, d in _surd_roots(c[0], c[1], c[2])
+            if _surd_sign(p - low, q, d) > 0 and (high is None or _surd_sign(p - high, q, d) <= 0)
+        ]
     if len(c) == 3 and not rational and not is_exact_zero(c[0]):
         kept = _quadratic_in(c[0], c[1], c[2], low, high)
         if kept is not None:
@@ -81,12 +81,10 @@ def _quadratic_in(c0: Num, c1: Num, c2: Num, low: Num, high: Num | None) -> list
 Surd = tuple[Fraction, Fraction, Fraction]  # (p, q, d): p + q * sqrt(d), d not a square
 
 
-def _surd_roots(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Surd] | None:
-    """The roots of a rational quadratic, ascending, when they are irrational (its
-    discriminant positive and not a rational square); else None."""
+def _surd_roots(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Surd]:
+    """The roots of a rational quadratic whose roots are irrational (its discriminant
+    positive and not a rational square, :func:`roots.rational_quadratic` None), ascending."""
     disc = c1 * c1 - 4 * c2 * c0
-    if disc <= 0 or fraction_sqrt(disc) is not None:
-        return None
     p, q = -c1 / (2 * c2), abs(1 / (2 * c2))
     return [(p, -q, disc), (p, q, disc)]
 
