@@ -38,10 +38,10 @@ from .encode_cone import cond_vars, writes
 from .encode_wait import empty_run, waiting_points
 from .evaluate import State, UndefinedFluent, holds
 from .plan import Plan
-from .roots import compare
 from .simplify import conjuncts
 from .timebox import Expired, timebox
 from .trace import Checkpoint, ValidationReport
+from .validate_prefix import checkpoint_before
 
 RATIONAL_LOOKAHEAD = 8  # happenings of the world searched for a rational state
 RATIONAL_BUDGET_S = 1.0  # ... and seconds: after irrational crossings every step of the
@@ -253,8 +253,9 @@ def _rational_start(
 
 
 def _last_checkpoint(report: ValidationReport) -> Checkpoint | None:
-    """The validation's checkpoint at the plan's last steps: the world after the plan
-    is simulated on from there, not from the start again."""
-    last = max((s.time for s in report.plan.steps), default=None)  # (steps in any order)
-    points = [p for p in report.checkpoints if last is not None and compare(p.instant, last) == 0]
-    return points[-1] if points else None
+    """The validation's latest checkpoint, at or before the plan's last steps: the
+    world after the plan is simulated on from there, not from the start again."""
+    if not report.plan.steps:
+        return None
+    last = max(s.time for s in report.plan.steps)  # (steps in any order)
+    return checkpoint_before(report, report.plan, last)
