@@ -52,7 +52,7 @@ class EncodingConfig:
     goal_agenda: bool = False  # satisficing: the goal's groups reached one search at a time
     agenda_bound: int = 6  # ... each search up to this many happenings, else the whole search
     agenda_wait_points: int = 8  # ... each with at most this many waiting points
-    agenda_wait_s: float = 1.0  # ... found in at most this many seconds of simulation
+    agenda_wait_s: float = 0.4  # ... found in at most this many seconds of simulation
     agenda_trim_s: float = 0.0  # ... each plan trimmed for at most this long (0: not at all)
     agenda_rational_ends: bool = True  # ... each but the last ending where the next can start
     lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
