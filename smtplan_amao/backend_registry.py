@@ -65,6 +65,12 @@ BACKENDS: dict[str, Callable[[Any, Sequence[tuple[str, Any]]], Backend]] = {
 }
 
 
+def takes_seed(name: str) -> bool:
+    """Does back end ``name`` take ``random_seed``? Only z3's does; the optional ones are
+    factories, imported when used, and their solvers take none."""
+    return bool(getattr(BACKENDS.get(name), "can_reseed", False))
+
+
 def make_backend(
     name: str, preprocess: bool | Sequence[str] = False, options: Sequence[tuple[str, Any]] = ()
 ) -> Backend:

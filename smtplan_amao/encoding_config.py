@@ -55,6 +55,7 @@ class EncodingConfig:
     agenda_wait_s: float = 0.4  # ... found in at most this many seconds of simulation
     agenda_trim_s: float = 0.0  # ... each plan trimmed for at most this long (0: not at all)
     agenda_rational_ends: bool = True  # ... each but the last ending where the next can start
+    agenda_race_seed: int = 0  # ... each raced against itself with this z3 seed (0: not)
     lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)
@@ -90,6 +91,10 @@ class EncodingConfig:
             raise InputError(
                 "bound_offset must be at least 0 and below bound_stride",
                 found=f"bound_offset = {self.bound_offset}, bound_stride = {self.bound_stride}",
+            )
+        if self.agenda_race_seed < 0:
+            raise InputError(
+                "agenda_race_seed must not be negative", found=str(self.agenda_race_seed)
             )
         if self.random_seed < 0:
             raise InputError("random_seed must not be negative", found=str(self.random_seed))

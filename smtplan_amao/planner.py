@@ -7,12 +7,13 @@ carries a status that maps one-to-one onto the documented exit codes.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from . import ir
 from .agenda import run_agenda
+from .agenda_race import race_search
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode, tidy_times
 from .deepen import BoundRecord, deepen, remaining
@@ -20,8 +21,8 @@ from .encode_activity import settle_from_exact
 from .encode_flows import ACT
 from .encode_happening import HappeningEncoder
 from .encoding_config import EncodingConfig
-from .errors import ExitCode
 from .goal_reach import unreachable_goal
+from .outcome import STATUS_CODES, Outcome
 from .plan import Plan
 from .plan_optimize import (
     deadline_for,
@@ -35,36 +36,7 @@ from .plan_trim import trim_plan
 from .validate import ValidationReport, validate
 
 AGENDA_TIDY_S = 1.0  # the longest tidying of a goal agenda's joined plan
-
-STATUS_CODES = {
-    "plan": ExitCode.OK,
-    "no-plan-in-bound": ExitCode.NO_PLAN_IN_BOUND,
-    "no-plan-inactive": ExitCode.UNSUPPORTED,  # none that keeps the frozen processes off
-    "out-of-time": ExitCode.OUT_OF_TIME,
-    "out-of-memory": ExitCode.OUT_OF_MEMORY,
-    "solver-unknown": ExitCode.INTERNAL_ERROR,
-}
-
-
-@dataclass
-class Outcome:
-    status: str  # a key of STATUS_CODES
-    bound: int | None = None
-    plan: Plan | None = None
-    report: ValidationReport | None = None
-    records: list[BoundRecord] = field(default_factory=list)
-    timings: dict[str, float] = field(default_factory=dict)
-    optimal: bool | None = None  # with --optimize: proven optimal at the bound
-    reason: str = ""
-    objective: str = ""  # with an optimisation: e.g. "makespan 10/3", "minimize (cost) = 5"
-    rejected: list[str] = field(default_factory=list)  # models the validator rejected
-    cone_rejected: int = 0  # ... in a first search with the cone of influence, given up
-    resettled: int = 0  # models rejected before the search restarted with settle_rounds = 1
-    waiting_points: int = 0  # happenings of the empty plan offered as starts (``wait_points``)
-
-    @property
-    def exit_code(self) -> int:
-        return STATUS_CODES[self.status]
+__all__ = ["STATUS_CODES", "Outcome", "plan_task"]  # Outcome lives in .outcome
 
 
 def plan_task(
@@ -128,20 +100,24 @@ def _plan_agenda(
     def stage(part: ir.Task, limit: float | None, accept: Any) -> Outcome:
         searches[0] += 1
         accept = accept if config.agenda_rational_ends else None
-        try:
-            return plan_task(
-                part,
-                each,
-                search.backend,
-                cap,
-                limit,
-                on_bound=labelled,
-                measure=search.measure,
-                stage=True,
-                accept=accept,
-            )
-        except (RejectedModel, NoRationalSchedule) as exc:
-            return Outcome("solver-unknown", reason=str(exc))
+
+        def one(seeded: EncodingConfig) -> Outcome:
+            try:
+                return plan_task(
+                    part,
+                    seeded,
+                    search.backend,
+                    cap,
+                    limit,
+                    on_bound=labelled,
+                    measure=search.measure,
+                    stage=True,
+                    accept=accept,
+                )
+            except (RejectedModel, NoRationalSchedule) as exc:
+                return Outcome("solver-unknown", reason=str(exc))
+
+        return race_search(each, search.backend, one)
 
     stages, plan = run_agenda(task, stage, lambda: _time_left(deadline))
     if plan is None or (report := validate(task, plan)).failure is not None:

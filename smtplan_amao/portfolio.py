@@ -21,7 +21,7 @@ from typing import Any
 
 from .encoding_config import EncodingConfig
 from .errors import ExitCode, InputError, SmtplanError
-from .planner import Outcome
+from .outcome import Outcome
 
 RANK = {
     "plan": 0,
