@@ -239,15 +239,26 @@ def _rational_coeff_roots(c: list[Fraction]) -> list[Num]:
     return _sorted_distinct([normalize(r) for r in roots])
 
 
+def discriminant(c0: Any, c1: Any, c2: Any) -> Any:
+    """``c1^2 - 4 c2 c0`` of ``c0 + c1 tau + c2 tau^2`` (numbers of any exact kind)."""
+    return c1 * c1 - 4 * c2 * c0
+
+
+def quadratic_formula(c1: Any, c2: Any, root: Any) -> list[Any]:
+    """``(-c1 - root) / (2 c2)`` and ``(-c1 + root) / (2 c2)``, ``root`` the square root
+    of the discriminant: ascending when ``c2 > 0``, descending when ``c2 < 0``."""
+    return [(-c1 - root) / (2 * c2), (-c1 + root) / (2 * c2)]
+
+
 def rational_quadratic(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Num] | None:
     """Roots when the discriminant is a rational square (else None: irrational)."""
-    disc = c1 * c1 - 4 * c2 * c0
+    disc = discriminant(c0, c1, c2)
     if disc < 0:
         return []
     root = _fraction_sqrt(disc)
     if root is None:
         return None
-    return _sorted_distinct([(-c1 - root) / (2 * c2), (-c1 + root) / (2 * c2)])
+    return _sorted_distinct(quadratic_formula(c1, c2, root))
 
 
 def _fraction_sqrt(x: Fraction) -> Fraction | None:
@@ -258,14 +269,12 @@ def _fraction_sqrt(x: Fraction) -> Fraction | None:
 
 
 def _quadratic_roots(c0: Num, c1: Num, c2: Num) -> list[Num]:
-    disc = normalize(c1 * c1 - 4 * c2 * c0)
+    disc = normalize(discriminant(c0, c1, c2))
     s = exact_sign(disc)
     if s < 0:
         return []
     root = normalize(sympy.sqrt(sympy.sympify(disc)))
-    return _sorted_distinct(
-        [normalize((-c1 - root) / (2 * c2)), normalize((-c1 + root) / (2 * c2))]
-    )
+    return _sorted_distinct([normalize(x) for x in quadratic_formula(c1, c2, root)])
 
 
 def _sorted_distinct(values: list[Num]) -> list[Num]:
