@@ -21,7 +21,6 @@ preset's switches when it ran, which ``ablate`` reports), ``figures`` (ENHSP's),
 from __future__ import annotations
 
 import csv
-import datetime
 import json
 import os
 import platform
@@ -33,6 +32,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .bench_machine import machine, now
 from .bench_runs import Problem, execute, run_key
 from .bench_spawn import Limits
 
@@ -171,20 +171,6 @@ def check_meta(study: Study, command: str) -> None:
     meta.write_text(json.dumps({"command": command, "limits": limits, **machine()}, indent=2))
 
 
-def machine() -> dict[str, Any]:
-    return {
-        "host": platform.node(),
-        "platform": platform.platform(),
-        "cpus": os.cpu_count(),
-        "python": platform.python_version(),
-        "started": _now(),
-    }
-
-
-def _now() -> str:
-    return datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
-
-
 # -- running ------------------------------------------------------------------------
 Progress = Callable[[dict[str, Any]], None]
 
@@ -210,7 +196,7 @@ def run_task(
             "status": "error",
             "reason": f"bench: {type(exc).__name__}: {exc}",
         }
-    return record | {"host": platform.node(), "finished": _now()}
+    return record | {"host": platform.node(), "finished": now()}
 
 
 def stop_on_sigterm() -> Any:

@@ -154,7 +154,11 @@ def test_study_end_to_end_with_report_and_plot(suite: Path, tmp_path: Path) -> N
     assert (out / "par10.png").stat().st_size > 1000
     assert text.count("claimed solved |") >= 1  # the short plans are listed as disagreements
     assert "goal does not hold" in text
-    assert (tmp_path / "runs.jsonl.meta.json").is_file()
+    meta = json.loads((tmp_path / "runs.jsonl.meta.json").read_text())
+    import z3
+
+    # the solver of record (its own version string against the distribution's)
+    assert meta["versions"]["z3-solver"].startswith(z3.get_version_string())
     only = tmp_path / "task2"
     assert main(["report", str(results), "--out", str(only), "--where", "task=2"]) == 0
     assert "4 runs, 2 planners" in (only / "report.md").read_text()
