@@ -35,9 +35,8 @@ from .plan_optimize import (
 from .plan_trim import trim_plan
 from .validate import ValidationReport, validate
 
-AGENDA_TIDY_S = 1.0  # the tidying of a goal agenda's joined plan: this long, or three
-# validations of it if longer (a rounding is simulated from its first changed step, and
-# one validation of a 30-step plan of 32 links can take more than a second)
+AGENDA_TIDY_S = 1.0  # the longest tidying of a goal agenda's joined plan (three
+# validations' time instead tidied no plan of 24-32 links: their roundings fail the goal)
 __all__ = ["STATUS_CODES", "Outcome", "plan_task"]  # Outcome lives in .outcome
 
 
@@ -122,10 +121,8 @@ def _plan_agenda(
         return race_search(each, search.backend, one)
 
     stages, plan = run_agenda(task, stage, lambda: _time_left(deadline))
-    checked = time.perf_counter()
     if plan is None or (report := validate(task, plan)).failure is not None:
         return None
-    checked = time.perf_counter() - checked
     out = Outcome("plan", sum(s.bound or 0 for s in stages), plan, report)
     out.records = [r for s in stages for r in s.records]
     for s in stages:
@@ -133,7 +130,7 @@ def _plan_agenda(
             out.timings[phase] = out.timings.get(phase, 0.0) + seconds
     out.reason = f"goal agenda: {len(stages)} searches"
     start = time.perf_counter()  # the searches' times were left as the models gave them
-    until = time.time() + max(AGENDA_TIDY_S, 3 * checked)
+    until = time.time() + AGENDA_TIDY_S
     until = until if deadline is None else min(until, deadline)  # the plan is kept
     out.plan, out.report = tidy_times(task, out.plan, out.report, deadline=until)
     out.timings["tidy"] = time.perf_counter() - start

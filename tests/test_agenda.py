@@ -342,30 +342,22 @@ def test_the_world_after_a_plan_is_simulated_on_from_its_last_steps(monkeypatch)
     assert resumed[1].values == {"(x)": 2, "(v)": 0}
 
 
-def test_the_joined_plan_is_tidied_for_three_of_its_validations_within_the_limit(
-    monkeypatch,
-) -> None:
-    # a plan of many links can take longer to validate than the tidying's own second
+def test_the_joined_plan_is_tidied_within_the_runs_limit(monkeypatch) -> None:
+    # past the limit the alarm would end the run with a valid plan in hand
     import time
 
     from smtplan_amao import planner
 
-    calls: list[tuple[float, float]] = []
+    calls: list[float] = []
 
     def spy(task, plan, report, gap=Fraction(0), empty=None, deadline=None):
-        calls.append((time.time(), deadline))
+        calls.append(deadline)
         return plan, report
 
-    monkeypatch.setattr(planner, "AGENDA_TIDY_S", 0.0)
+    monkeypatch.setattr(planner, "AGENDA_TIDY_S", 1000.0)
     monkeypatch.setattr(planner, "tidy_times", spy)
     task = _task("nog-modified", "modified/nog/n06-t2")
     began = time.time()
     outcome = plan_task(task, AGENDA, bounds=range(31), time_limit=60)
     assert outcome.status == "plan" and outcome.reason.startswith("goal agenda")
-    ((called, deadline),) = calls
-    assert called < deadline < began + 61  # three validations' time: more than none
-    calls.clear()
-    monkeypatch.setattr(planner, "AGENDA_TIDY_S", 1000.0)
-    began = time.time()
-    plan_task(task, AGENDA, bounds=range(31), time_limit=60)
-    assert calls[0][1] < began + 61  # never past the run's own limit (set as it starts)
+    assert calls[0] < began + 61  # the run's deadline is set as it starts
