@@ -20,9 +20,11 @@ from .roots import (
     Coeffs,
     Num,
     compare,
+    discriminant,
     exact_sign,
     is_exact_zero,
     normalize,
+    quadratic_formula,
     rational_quadratic,
     real_roots,
     strip,
@@ -57,14 +59,14 @@ def _quadratic_in(c0: Num, c1: Num, c2: Num, low: Num, high: Num | None) -> list
     """The roots in ``(low, high]`` of a quadratic with irrational coefficients, each
     decided by an enclosure before sympy expands it (a root outside the window is never
     expanded); None when an enclosure decides nothing (the caller's exact path)."""
-    disc = roots.sympy.sympify(roots.discriminant(c0, c1, c2))
+    disc = roots.sympy.sympify(discriminant(c0, c1, c2))
     sign = interval_sign(disc)
     if sign is None:
         return None
     if sign < 0:
         return []
     root = roots.sympy.sqrt(disc)
-    ends = roots.quadratic_formula(c1, c2, root)
+    ends = quadratic_formula(c1, c2, root)
     if exact_sign(c2) < 0:
         ends.reverse()  # ascending; distinct, as the discriminant is positive
     kept = []
@@ -84,7 +86,7 @@ Surd = tuple[Fraction, Fraction, Fraction]  # (p, q, d): p + q * sqrt(d), d not 
 def _surd_roots(c0: Fraction, c1: Fraction, c2: Fraction) -> list[Surd]:
     """The roots of a rational quadratic whose roots are irrational (its discriminant
     positive and not a rational square, :func:`roots.rational_quadratic` None), ascending."""
-    disc = roots.discriminant(c0, c1, c2)
+    disc = discriminant(c0, c1, c2)
     p, q = -c1 / (2 * c2), abs(1 / (2 * c2))
     return [(p, -q, disc), (p, q, disc)]
 
