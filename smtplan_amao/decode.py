@@ -203,9 +203,11 @@ def decode(
     n: int,
     tidy: bool = True,
     deadline: float | None = None,
+    tidy_until: float | None = None,
 ) -> tuple[Plan, ValidationReport]:
     """The validated plan of the current model (raises InternalError if invalid); with
-    ``tidy``, long times are shortened where the validator still accepts the plan."""
+    ``tidy``, long times are shortened where the validator still accepts the plan (until
+    ``tidy_until``, else ``deadline``, both ``time.time()``)."""
     plan, exact = read_plan(enc, n)
     if not exact:
         # first the validator on nearby rational times (cheap), then the solver again
@@ -234,7 +236,8 @@ def decode(
         )
     if not tidy:
         return plan, report
-    return tidy_times(task, plan, report, enc.config.separation, enc.empty)
+    until = deadline if tidy_until is None else tidy_until
+    return tidy_times(task, plan, report, enc.config.separation, enc.empty, deadline=until)
 
 
 def _validate(task: ir.Task, plan: Plan, empty: ValidationReport | None) -> ValidationReport:

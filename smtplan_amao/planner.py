@@ -37,6 +37,8 @@ from .validate import ValidationReport, validate
 
 AGENDA_TIDY_S = 1.0  # the longest tidying of a goal agenda's joined plan (three
 # validations' time instead tidied no plan of 24-32 links: their roundings fail the goal)
+STAGE_TIDY_S = 0.5  # ... and of each of its searches' plans: a few steps, from the
+# search's own start (tidy stages make a tidy joined plan, which needs no pass of its own)
 __all__ = ["STATUS_CODES", "Outcome", "plan_task"]  # Outcome lives in .outcome
 
 
@@ -147,8 +149,8 @@ class Search:
     optimize: bool | str
     on_bound: Any
     measure: bool
-    stage: bool = False  # a goal agenda's search: no reachability analysis, no tidying,
-    # trimmed at rest on its own task (``agenda_trim_s``)
+    stage: bool = False  # a goal agenda's search: no reachability analysis, a short
+    # tidying, trimmed at rest on its own task (``agenda_trim_s``)
     accept: Any = None  # ... whose plan must pass ``accept(plan, report)`` (the next
     # search must be able to start after it): a model whose plan does not is excluded
 
@@ -199,7 +201,7 @@ def _plan_task(
         start = time.perf_counter()
         seen = len(out.rejected)
         decoded = _decode_some_model(
-            task, enc, n, deadline, out.rejected, not search.stage, accept=search.accept
+            task, enc, n, deadline, out.rejected, search.stage, accept=search.accept
         )
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
@@ -259,17 +261,20 @@ def _decode_some_model(
     n: int,
     deadline: float | None,
     rejected: list[str],
-    tidy: bool = True,
+    stage: bool = False,
     tries: int = 4,
     accept: Any = None,
 ) -> tuple[Plan, ValidationReport] | None:
     """The first model of bound ``n`` that gives a validated plan: a model whose actions
     work only at irrational instants, or whose plan the validator rejects (an encoding
     approximation, recorded in ``rejected``), is excluded and the solver asked again;
-    so is one whose validated plan ``accept(plan, report)`` refuses."""
+    so is one whose validated plan ``accept(plan, report)`` refuses. A goal agenda's
+    ``stage`` tidies its plan's times for at most :data:`STAGE_TIDY_S`."""
     for _ in range(tries):
         try:
-            found = decode(task, enc, n, tidy=tidy, deadline=deadline)
+            until = time.time() + STAGE_TIDY_S if stage else None
+            until = until if deadline is None or until is None else min(until, deadline)
+            found = decode(task, enc, n, deadline=deadline, tidy_until=until)
             if accept is None or accept(*found):
                 return found
             raise NoRationalSchedule("no search can start after the plan (irrational state)")

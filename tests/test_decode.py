@@ -133,3 +133,13 @@ def test_dyadic_times_below_a_trillionth_are_tidied_too_and_thirds_kept() -> Non
     assert tidy_report.valid and all((s.time * 10**9).denominator == 1 for s in tidy.steps)
     third = Plan(steps=[], end_time=Fraction(10, 3))  # an exact rational optimum stays
     assert _tidy_if_long(task, third, report, enc)[0] is third
+
+
+def test_a_goal_agenda_search_tidies_its_own_plan() -> None:
+    # the model's end is 1/3; a stage's plan (the next search starts at its end) is
+    # tidied on its own, so the joined plan needs no pass of its own
+    fixture = FIXTURES / "decode"
+    task = load_task(fixture / "thirds-domain.pddl", fixture / "thirds-problem.pddl")
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 4), time_limit=60, stage=True)
+    assert out.status == "plan" and validate(task, out.plan).valid
+    assert _short(out.plan.end()) and out.plan.end() > Fraction(1, 3)
