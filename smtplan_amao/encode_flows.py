@@ -58,8 +58,38 @@ def lie_derivative(g: Poly, field: dict[str, Poly]) -> Poly:
     return reduce_acts(total)
 
 
+_TRAJECTORIES: dict[tuple, Poly] = {}
+_TRAJECTORIES_SIZE = 4096  # entries, cleared when full
+
+
 def trajectory(g: Poly, field: dict[str, Poly], max_degree: int) -> Poly:
-    """``g(tau)`` over an interval: a polynomial in ``@tau``, the fluents at its start and acts."""
+    """``g(tau)`` over an interval: a polynomial in ``@tau``, the fluents at its start and acts.
+
+    Memoised on the field's entries that ``g``'s motion reads: a goal agenda's searches
+    each restrict the task to a cone of their own, and the trajectories of the fluents
+    they share are the same."""
+    key = (g, max_degree, _reads(g, field))
+    found = _TRAJECTORIES.get(key)
+    if found is None:
+        if len(_TRAJECTORIES) >= _TRAJECTORIES_SIZE:
+            _TRAJECTORIES.clear()
+        found = _TRAJECTORIES[key] = _taylor(g, field, max_degree)
+    return found
+
+
+def _reads(g: Poly, field: dict[str, Poly]) -> tuple[tuple[str, Poly], ...]:
+    """The entries of ``field`` that ``g``'s motion reads, through the chain of rates."""
+    seen: set[str] = set()
+    todo = [v for v in g.variables() if v in field]
+    while todo:
+        v = todo.pop()
+        if v not in seen:
+            seen.add(v)
+            todo += [u for u in field[v].variables() if u in field and u not in seen]
+    return tuple((v, field[v]) for v in sorted(seen))
+
+
+def _taylor(g: Poly, field: dict[str, Poly], max_degree: int) -> Poly:
     result = g
     term = g
     tau = Poly.var(TAU)

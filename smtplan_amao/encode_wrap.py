@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 
 from . import ir
 from .encode_cone import cond_vars, effect_writes
@@ -150,6 +151,7 @@ def _literals(items: list[ir.Condition]) -> frozenset[tuple[str, bool]] | None:
     return frozenset(out)
 
 
+@lru_cache(maxsize=1 << 14)  # each search's cone asks again about the same comparisons
 def _root(expr: Poly, x: str) -> Fraction | None:
     """The root of ``expr`` when it is ``a * x + c`` with ``a != 0``, else None."""
     if expr.variables() != {x} or not expr.is_linear():
@@ -209,6 +211,7 @@ def _flips_tokens(ev: ir.GroundEvent, tokens: frozenset[tuple[str, bool]]) -> bo
     return parsed is not None and parsed.tokens == tokens
 
 
+@lru_cache(maxsize=1 << 14)  # ... and the same wraps
 def transparent(cmp: ir.Compare, wrap: Wrap, direction: str, of_event: bool) -> bool:
     """Whether ``cmp`` (linear in the wrap fluent alone) cannot notice one wrap."""
     root = _root(cmp.expr, wrap.fluent)

@@ -52,9 +52,10 @@ _STATICS_SIZE = 32
 def _statics(task: ir.Task, field: dict[str, Poly], config: EncodingConfig) -> Statics:
     """What the intervals of ``task`` share: trajectories, guarded comparisons, wraps.
 
-    Computed once per operators and flow: a goal agenda encodes the same operators
-    (the later searches' cones are the whole task) from one initial state after
-    another. The key compares the operators by value (the cone builds them anew)."""
+    Computed once per operators and flow (the key compares the operators by value:
+    the cone builds them anew). A goal agenda's searches each have a cone of their
+    own; what they share is memoised finer, per polynomial (``trajectory``) and per
+    comparison (the wrap tests of ``encode_wrap``)."""
     depth = config.max_taylor_degree
     key = (task.processes, task.events, tuple(sorted(field.items())), depth)
     key += (config.zero_crossing, config.wrap_in_interval)
