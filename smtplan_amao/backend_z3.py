@@ -183,7 +183,12 @@ class Z3Backend:
     # -- solving --------------------------------------------------------------
     def constrain(self, term: Term) -> None:
         self.assertions.append(term)
-        self.solver.add(term)
+        self._assert(self.solver, term)
+
+    def _assert(self, solver: z3.Solver, term: Term) -> None:
+        # straight to the C API: ``Solver.add`` flattens, casts and sort-checks every
+        # argument (7% of a 12-link run); the encoder's terms are Boolean already
+        z3.Z3_solver_assert(self.ctx.ref(), solver.solver, self._ast(term))
 
     def reset(self) -> None:
         """Drop every assertion (a fresh solver, same terms)."""
@@ -196,7 +201,7 @@ class Z3Backend:
         self.seed = seed
         self.solver = self._new_solver()
         for term in self.assertions:
-            self.solver.add(term)
+            self._assert(self.solver, term)
 
     def check(self, assumptions: Sequence[Term], timeout_s: float | None) -> str:
         if timeout_s is not None:
