@@ -171,10 +171,12 @@ class Poly:
         for m, c in self.terms.items():
             term: Any = c
             for var, exp in m:
-                if isinstance(var, Reciprocal):
-                    term = term * _invert(var.den.evaluate(lookup)) ** exp
-                else:
-                    term = term * lookup(var) ** exp
+                x = (
+                    _invert(var.den.evaluate(lookup))
+                    if isinstance(var, Reciprocal)
+                    else lookup(var)
+                )
+                term = term * (x if exp == 1 else x**exp)  # (most are linear: no power)
             total = total + term
         return total
 

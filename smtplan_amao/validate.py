@@ -150,7 +150,8 @@ class _Run:
         previous: set[str] = set()
         for _ in range(self.max_cascade):
             self.dyn = settle(self.task, self.state) or self._chatter()
-            procs = [p for p in self.task.processes if p.name in self.dyn.active and p.effects]
+            # (discrete effects first: few processes have any, and ``active`` is a tuple)
+            procs = [p for p in self.task.processes if p.effects and p.name in self.dyn.active]
             after = self._apply([e for p in procs for e in p.effects])
             if after != self.state:
                 self.state = after
