@@ -171,29 +171,35 @@ class Conditions:
         zero = b.num(0)
         if motion is None:
             return b.cmp(c.op, self.value(c.expr, state), zero)
-        seq = [self.value(c.expr, state)] + [
-            self.value(d, state, motion) for d in motion.chain(c.expr)
-        ]
-        pos = self._first_sign(seq, ">")
-        neg = self._first_sign(seq, "<")
-        table = {
-            ">": pos,
-            ">=": b.not_(neg),
-            "<": neg,
-            "<=": b.not_(pos),
-            "=": b.and_([b.not_(pos), b.not_(neg)]),
-            "!=": b.or_([pos, neg]),
-        }
-        return table[c.op]
+        # only the signs the operator needs, each once per expression and motion
+        # (``> 0`` and ``<= 0`` of one expression share the positive one)
+        if c.op in (">", "<="):
+            pos = self._first_sign(c.expr, state, motion, ">")
+            return pos if c.op == ">" else b.not_(pos)
+        neg = self._first_sign(c.expr, state, motion, "<")
+        if c.op in ("<", ">="):
+            return neg if c.op == "<" else b.not_(neg)
+        pos = self._first_sign(c.expr, state, motion, ">")
+        if c.op == "=":
+            return b.and_([b.not_(pos), b.not_(neg)])
+        return b.or_([pos, neg])
 
-    def _first_sign(self, seq: list[Term], op: str) -> Term:
+    def _first_sign(self, expr: Poly, state: SymState, motion: Motion, op: str) -> Term:
+        """``expr`` is ``op`` 0 just after now: the first of its value and its
+        derivatives along ``motion`` that is not zero has that sign."""
+        key = ("sign", op, expr, motion.serial, motion.drop)
+        found = state.memo.get(key)
+        if found is not None:
+            return found
         b = self.b
         zero = b.num(0)
+        seq = [self.value(expr, state)] + [self.value(d, state, motion) for d in motion.chain(expr)]
         options = []
         for k, term in enumerate(seq):
             zeros = [b.cmp("=", s, zero) for s in seq[:k]]
             options.append(b.and_([*zeros, b.cmp(op, term, zero)]))
-        return b.or_(options)
+        found = state.memo[key] = b.or_(options)
+        return found
 
     def holds(self, cond: ir.Condition, state: SymState, motion: Motion | None = None) -> Term:
         """``motion=None``: exact; else the right limit under ``motion``."""
