@@ -15,13 +15,16 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Any
 
-from mpmath import iv
-
 PRECISIONS = (64, 256)  # bits; a number closer to zero than this is left to the exact test
+iv: Any = None  # mpmath's interval context, imported by the first enclosure (about 20 ms
+# of every start-up otherwise, and linear problems never have irrational numbers)
 
 
 def interval_sign(x: Any) -> int | None:
     """-1 or 1 when an enclosure of the sympy number ``x`` excludes 0, else None."""
+    global iv
+    if iv is None:
+        from mpmath import iv
     saved = iv.prec  # mpmath's interval context has one global precision
     try:
         for bits in PRECISIONS:
