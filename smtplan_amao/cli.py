@@ -6,6 +6,7 @@ no traceback reaches the user unless ``SMTPLAN_DEBUG=1`` is set.
 
 from __future__ import annotations
 
+import atexit
 import importlib
 import importlib.util
 import json
@@ -106,6 +107,23 @@ def main(argv: list[str] | None = None) -> int:
     return code if isinstance(code, int) else ExitCode.OK
 
 
+def run() -> None:
+    """The console script: ``main``, then out without the interpreter's teardown.
+
+    Freeing every module, term and z3 context at exit is a tenth of a second that
+    nobody waits for (about 7% of a 12-link plan of a second). The output is flushed
+    and the exit handlers run first (a portfolio's members are stopped, the yices back
+    end's solvers reaped): only the objects are left to the operating system."""
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: nothing more can be said there
+            pass
+    atexit._run_exitfuncs()
+    os._exit(code)
+
+
 def _internal(exc: Exception) -> int:
     if os.environ.get("SMTPLAN_DEBUG"):
         raise exc
@@ -114,4 +132,4 @@ def _internal(exc: Exception) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

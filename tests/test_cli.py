@@ -60,6 +60,31 @@ def test_console_script_runs_without_traceback(tmp_path):
 VALIDATOR = FIXTURES / "validator"
 
 
+def test_the_console_script_flushes_and_runs_exit_handlers(tmp_path):
+    # ``run`` leaves without the interpreter's teardown: the output piped to us must be
+    # whole, the exit code main's, and a handler registered at exit must still run
+    marker = tmp_path / "exited"
+    script = (
+        "import atexit, sys; from smtplan_amao.cli import run; "
+        f"atexit.register(lambda: open({str(marker)!r}, 'w').write('done')); "
+        "sys.argv = ['smtplan-amao', *sys.argv[1:]]; run()"
+    )
+    args = [str(VALIDATOR / "tank-domain.pddl"), str(VALIDATOR / "tank-problem.pddl")]
+    done = subprocess.run(
+        [sys.executable, "-c", script, "validate", *args, str(VALIDATOR / "tank-valid.plan")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == ExitCode.OK and "Plan valid" in done.stdout
+    assert marker.read_text() == "done"
+    bad = subprocess.run(
+        [sys.executable, "-c", script, "validate", *args, str(tmp_path / "none.plan")],
+        capture_output=True,
+        text=True,
+    )
+    assert bad.returncode == ExitCode.INPUT_ERROR and "none.plan" in bad.stderr
+
+
 def test_validate_exit_codes(capsys):
     args = [str(VALIDATOR / "tank-domain.pddl"), str(VALIDATOR / "tank-problem.pddl")]
     assert main(["validate", *args, str(VALIDATOR / "tank-valid.plan")]) == ExitCode.OK
