@@ -17,7 +17,7 @@ from __future__ import annotations
 import itertools
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from typing import Any
 
@@ -144,8 +144,14 @@ class Conditions:
         key = (poly, motion.serial if motion else 0, drop)
         if key not in state.memo:
             groups = self._groups(poly, state, motion)
-            parts = [term for guard, term in groups if drop is None or drop not in guard]
-            state.memo[key] = self.b.add(parts) if parts else self.b.num(0)
+            if drop is None:
+                parts = [term for _, term in groups]
+                state.memo[key] = self.b.add(parts) if parts else self.b.num(0)
+            else:  # the motion of the others: the whole sum less the dropped process's
+                # terms (one short sum per process instead of all the others' terms again)
+                whole = self.value(poly, state, replace(motion, drop=None))
+                minus = [self.b.mul([self.b.num(-1), t]) for g, t in groups if drop in g]
+                state.memo[key] = self.b.add([whole, *minus]) if minus else whole
         return state.memo[key]
 
     def _groups(
