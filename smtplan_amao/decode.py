@@ -10,6 +10,7 @@ rejects is an internal error and is never returned.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from collections.abc import Sequence
@@ -22,12 +23,14 @@ from .encode_happening import HappeningEncoder
 from .encode_terms import smt_name
 from .errors import InternalError, UnsupportedFeature
 from .plan import Plan, PlanStep
+from .timebox import Expired, timebox
 from .trace import Checkpoint
 from .validate import ValidationReport, validate
 from .validate_prefix import checkpoint_before, prefix_checkpoint
 
 DENOMINATORS = (1000, 10**6, 10**9, 10**12)
 GRID_TIMEOUT = 60.0
+ROUNDING_S = 2.0  # the validator's tries of an irrational model's times rounded
 
 
 class NoRationalSchedule(InternalError):
@@ -210,8 +213,12 @@ def decode(
     ``tidy_until``, else ``deadline``, both ``time.time()``)."""
     plan, exact = read_plan(enc, n)
     if not exact:
-        # first the validator on nearby rational times (cheap), then the solver again
-        rounded = _rounded(task, plan, enc.config.separation, enc.empty)
+        # first the validator on nearby rational times (cheap, mostly: a rounding can
+        # put a plan's events at irrational instants, whose simulation in sympy may take
+        # minutes; boxed), then the solver again
+        rounded = None
+        with contextlib.suppress(Expired), timebox(_box(deadline)):
+            rounded = _rounded(task, plan, enc.config.separation, enc.empty)
         if rounded is not None:
             return rounded
         rational = rationalise(enc, n, deadline=deadline)
@@ -238,6 +245,12 @@ def decode(
         return plan, report
     until = deadline if tidy_until is None else tidy_until
     return tidy_times(task, plan, report, enc.config.separation, enc.empty, deadline=until)
+
+
+def _box(deadline: float | None) -> float:
+    """The rounding's time box: :data:`ROUNDING_S`, within the search's ``deadline``."""
+    left = remaining(deadline)
+    return ROUNDING_S if left is None else min(ROUNDING_S, left)
 
 
 def _validate(task: ir.Task, plan: Plan, empty: ValidationReport | None) -> ValidationReport:

@@ -143,3 +143,31 @@ def test_a_goal_agenda_search_tidies_its_own_plan() -> None:
     out = plan_task(task, EncodingConfig(), bounds=range(0, 4), time_limit=60, stage=True)
     assert out.status == "plan" and validate(task, out.plan).valid
     assert _short(out.plan.end()) and out.plan.end() > Fraction(1, 3)
+
+
+def test_rounding_an_irrational_model_is_time_boxed(monkeypatch) -> None:
+    # a rounding whose validation would take minutes (sympy, events at irrational
+    # instants) is given up after ROUNDING_S: the solver's rational schedule instead
+    from smtplan_amao import decode as decode_module
+    from smtplan_amao.backend_registry import make_backend
+    from smtplan_amao.deepen import deepen
+    from smtplan_amao.encode_happening import HappeningEncoder
+
+    fix = FIXTURES / "validator"
+    task = load_task(fix / "fall-domain.pddl", fix / "fall-irrational-problem.pddl")
+    enc = HappeningEncoder(task, EncodingConfig(), make_backend("z3"))
+    result = deepen(enc, range(0, 4), None)
+    assert not decode_module.read_plan(enc, result.bound)[1]  # the model is irrational
+
+    def slow(*args, **kwargs):
+        until = time.monotonic() + 10
+        while time.monotonic() < until:
+            pass
+        return None
+
+    monkeypatch.setattr(decode_module, "_rounded", slow)
+    monkeypatch.setattr(decode_module, "ROUNDING_S", 0.3)
+    began = time.monotonic()
+    plan, report = decode_module.decode(task, enc, result.bound)
+    assert time.monotonic() - began < 5
+    assert report.valid and validate(task, plan).valid
