@@ -206,18 +206,18 @@ def decode(
     n: int,
     tidy: bool = True,
     deadline: float | None = None,
-    tidy_until: float | None = None,
+    tidy_s: float | None = None,
 ) -> tuple[Plan, ValidationReport]:
     """The validated plan of the current model (raises InternalError if invalid); with
-    ``tidy``, long times are shortened where the validator still accepts the plan (until
-    ``tidy_until``, else ``deadline``, both ``time.time()``)."""
+    ``tidy``, long times are shortened where the validator still accepts the plan (for
+    at most ``tidy_s`` seconds if given, boxed: else until ``deadline``)."""
     plan, exact = read_plan(enc, n)
     if not exact:
         # first the validator on nearby rational times (cheap, mostly: a rounding can
         # put a plan's events at irrational instants, whose simulation in sympy may take
         # minutes; boxed), then the solver again
         rounded = None
-        with contextlib.suppress(Expired), timebox(_box(deadline)):
+        with contextlib.suppress(Expired), timebox(_box(ROUNDING_S, deadline)):
             rounded = _rounded(task, plan, enc.config.separation, enc.empty)
         if rounded is not None:
             return rounded
@@ -243,14 +243,18 @@ def decode(
         )
     if not tidy:
         return plan, report
-    until = deadline if tidy_until is None else tidy_until
-    return tidy_times(task, plan, report, enc.config.separation, enc.empty, deadline=until)
+    gap, empty = enc.config.separation, enc.empty
+    if tidy_s is None:
+        return tidy_times(task, plan, report, gap, empty, deadline=deadline)
+    with contextlib.suppress(Expired), timebox(_box(tidy_s, deadline)):
+        return tidy_times(task, plan, report, gap, empty)
+    return plan, report  # (a validation of a rounding may take long: MCUA, in sympy)
 
 
-def _box(deadline: float | None) -> float:
-    """The rounding's time box: :data:`ROUNDING_S`, within the search's ``deadline``."""
+def _box(seconds: float, deadline: float | None) -> float:
+    """A time box of ``seconds`` within the search's ``deadline``."""
     left = remaining(deadline)
-    return ROUNDING_S if left is None else min(ROUNDING_S, left)
+    return seconds if left is None else min(seconds, left)
 
 
 def _validate(task: ir.Task, plan: Plan, empty: ValidationReport | None) -> ValidationReport:

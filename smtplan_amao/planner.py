@@ -269,12 +269,11 @@ def _decode_some_model(
     work only at irrational instants, or whose plan the validator rejects (an encoding
     approximation, recorded in ``rejected``), is excluded and the solver asked again;
     so is one whose validated plan ``accept(plan, report)`` refuses. A goal agenda's
-    ``stage`` tidies its plan's times for at most :data:`STAGE_TIDY_S`."""
+    ``stage`` tidies its plan's times for at most :data:`STAGE_TIDY_S` (boxed)."""
     for _ in range(tries):
         try:
-            until = time.time() + STAGE_TIDY_S if stage else None
-            until = until if deadline is None or until is None else min(until, deadline)
-            found = decode(task, enc, n, deadline=deadline, tidy_until=until)
+            tidy_s = STAGE_TIDY_S if stage else None
+            found = decode(task, enc, n, deadline=deadline, tidy_s=tidy_s)
             if accept is None or accept(*found):
                 return found
             raise NoRationalSchedule("no search can start after the plan (irrational state)")

@@ -145,6 +145,27 @@ def test_a_goal_agenda_search_tidies_its_own_plan() -> None:
     assert _short(out.plan.end()) and out.plan.end() > Fraction(1, 3)
 
 
+def _busy(*args, **kwargs):  # a validation that would run for minutes (here 10 s)
+    until = time.monotonic() + 10
+    while time.monotonic() < until:
+        pass
+
+
+def test_a_goal_agenda_search_tidies_within_its_time_box(monkeypatch) -> None:
+    from smtplan_amao import decode as decode_module
+    from smtplan_amao import planner
+
+    monkeypatch.setattr(decode_module, "tidy_times", _busy)
+    monkeypatch.setattr(planner, "STAGE_TIDY_S", 0.3)
+    fixture = FIXTURES / "decode"
+    task = load_task(fixture / "thirds-domain.pddl", fixture / "thirds-problem.pddl")
+    began = time.monotonic()
+    out = plan_task(task, EncodingConfig(), bounds=range(0, 4), time_limit=60, stage=True)
+    assert time.monotonic() - began < 5  # the plan as the model gave it
+    assert out.status == "plan" and out.plan.end() == Fraction(1, 3)
+    assert validate(task, out.plan).valid
+
+
 def test_rounding_an_irrational_model_is_time_boxed(monkeypatch) -> None:
     # a rounding whose validation would take minutes (sympy, events at irrational
     # instants) is given up after ROUNDING_S: the solver's rational schedule instead
@@ -159,13 +180,7 @@ def test_rounding_an_irrational_model_is_time_boxed(monkeypatch) -> None:
     result = deepen(enc, range(0, 4), None)
     assert not decode_module.read_plan(enc, result.bound)[1]  # the model is irrational
 
-    def slow(*args, **kwargs):
-        until = time.monotonic() + 10
-        while time.monotonic() < until:
-            pass
-        return None
-
-    monkeypatch.setattr(decode_module, "_rounded", slow)
+    monkeypatch.setattr(decode_module, "_rounded", _busy)
     monkeypatch.setattr(decode_module, "ROUNDING_S", 0.3)
     began = time.monotonic()
     plan, report = decode_module.decode(task, enc, result.bound)
