@@ -200,8 +200,9 @@ def _plan_task(
         n = result.bound
         start = time.perf_counter()
         seen = len(out.rejected)
+        tidy_s = STAGE_TIDY_S if search.stage else None
         decoded = _decode_some_model(
-            task, enc, n, deadline, out.rejected, search.stage, accept=search.accept
+            task, enc, n, deadline, out.rejected, tidy_s, accept=search.accept
         )
         out.timings["decode+validate"] = time.perf_counter() - start
         # no printable plan at this bound: more happenings may give one
@@ -261,18 +262,17 @@ def _decode_some_model(
     n: int,
     deadline: float | None,
     rejected: list[str],
-    stage: bool = False,
+    tidy_s: float | None = None,
     tries: int = 4,
     accept: Any = None,
 ) -> tuple[Plan, ValidationReport] | None:
     """The first model of bound ``n`` that gives a validated plan: a model whose actions
     work only at irrational instants, or whose plan the validator rejects (an encoding
     approximation, recorded in ``rejected``), is excluded and the solver asked again;
-    so is one whose validated plan ``accept(plan, report)`` refuses. A goal agenda's
-    ``stage`` tidies its plan's times for at most :data:`STAGE_TIDY_S` (boxed)."""
+    so is one whose validated plan ``accept(plan, report)`` refuses. The plan's times
+    are tidied for at most ``tidy_s`` seconds (boxed; None: until ``deadline``)."""
     for _ in range(tries):
         try:
-            tidy_s = STAGE_TIDY_S if stage else None
             found = decode(task, enc, n, deadline=deadline, tidy_s=tidy_s)
             if accept is None or accept(*found):
                 return found
