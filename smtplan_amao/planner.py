@@ -33,12 +33,19 @@ from .plan_optimize import (
     target_of,
 )
 from .plan_trim import trim_plan
+from .timebox import timebox
 from .validate import ValidationReport, validate
 
 AGENDA_TIDY_S = 1.0  # the longest tidying of a goal agenda's joined plan (three
 # validations' time instead tidied no plan of 24-32 links: their roundings fail the goal)
 STAGE_TIDY_S = 0.5  # ... and of each of its searches' plans: a few steps, from the
 # search's own start (tidy stages make a tidy joined plan, which needs no pass of its own)
+STAGE_GRACE = 1.25  # a search of the agenda is stopped at this many times its share of
+# the time (and STAGE_GRACE_S more): the solver keeps to the share, but the validation of
+# a model's plan with events at irrational instants is sympy arithmetic that can run for
+# minutes (Modified MCUA 0.1 n12-t4: a search's plan of bound 2 validated for the whole
+# 300 s); stopped, its group waits behind the others as after any time-out
+STAGE_GRACE_S = 1.0
 __all__ = ["STATUS_CODES", "Outcome", "plan_task"]  # Outcome lives in .outcome
 
 
@@ -77,6 +84,11 @@ def plan_task(
         return out
 
 
+class _SearchOverran(Exception):
+    """An agenda search's time box ran out (not :class:`Expired`, which the boxes of
+    the passes inside it catch as their own)."""
+
+
 def _time_left(deadline: float | None) -> float | None:
     """Seconds to ``deadline`` (``time.time()``, none left: 0), or None without one."""
     return None if deadline is None else max(0.0, deadline - time.time())
@@ -105,20 +117,24 @@ def _plan_agenda(
         accept = accept if config.agenda_rational_ends else None
 
         def one(seeded: EncodingConfig) -> Outcome:
+            box = None if limit is None else limit * STAGE_GRACE + STAGE_GRACE_S
             try:
-                return plan_task(
-                    part,
-                    seeded,
-                    search.backend,
-                    cap,
-                    limit,
-                    on_bound=labelled,
-                    measure=search.measure,
-                    stage=True,
-                    accept=accept,
-                )
+                with timebox(box, _SearchOverran):
+                    return plan_task(
+                        part,
+                        seeded,
+                        search.backend,
+                        cap,
+                        limit,
+                        on_bound=labelled,
+                        measure=search.measure,
+                        stage=True,
+                        accept=accept,
+                    )
             except (RejectedModel, NoRationalSchedule) as exc:
                 return Outcome("solver-unknown", reason=str(exc))
+            except _SearchOverran:
+                return Outcome("out-of-time", reason=f"the search ran past {box:.1f} s")
 
         return race_search(each, search.backend, one)
 

@@ -361,3 +361,34 @@ def test_the_joined_plan_is_tidied_within_the_runs_limit(monkeypatch) -> None:
     outcome = plan_task(task, AGENDA, bounds=range(31), time_limit=60)
     assert outcome.status == "plan" and outcome.reason.startswith("goal agenda")
     assert calls[0] < began + 61  # the run's deadline is set as it starts
+
+
+def test_a_search_past_its_share_of_the_time_is_stopped(monkeypatch) -> None:
+    # a search's plan whose validation would run for minutes (sympy, events at irrational
+    # instants) is stopped in its time box; the agenda goes on as after a time-out
+    import time
+
+    from smtplan_amao import planner
+
+    inner = planner._plan_task
+    overran: list[float] = []
+
+    def slow(task, config, search, time_left):
+        if not search.stage:
+            return inner(task, config, search, time_left)
+        began = time.monotonic()
+        try:
+            while time.monotonic() < began + 5:
+                pass
+        finally:
+            overran.append(time.monotonic() - began)
+        return inner(task, config, search, time_left)
+
+    monkeypatch.setattr(planner, "_plan_task", slow)
+    monkeypatch.setattr(planner, "STAGE_GRACE", 0.0)
+    monkeypatch.setattr(planner, "STAGE_GRACE_S", 0.2)
+    task = _task("nog-modified", "modified/nog/n06-t2")
+    outcome = plan_task(task, AGENDA, bounds=range(31), time_limit=60)
+    assert overran and all(seconds < 1 for seconds in overran)
+    assert outcome.status == "plan" and not outcome.reason.startswith("goal agenda")
+    assert validate(task, outcome.plan).valid
