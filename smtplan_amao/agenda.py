@@ -20,14 +20,18 @@ least number). A search starts from rational values: after an irrational crossin
 (MCUA) the next one starts at the world's first happening with rational values (a link
 that came to rest), if there is one among the next few; a search with groups after it
 is given that test for its plans (the caller's ``stage`` excludes the models whose plans
-fail it and asks the solver again). A group whose search fails
-within its bound or its share of the time is tried again after the others; when the
-last one fails, the agenda starts again with it first (a couple of times); when that
-fails too, or no rational start is found, the caller runs the complete search.
+fail it and asks the solver again). A group whose search fails within its bound or
+its share of the time is tried again after the others, once another search has moved
+the world on (from the same state, with less time, it would fail again); when the last
+one fails, or every group left has failed where the world now is, the agenda starts
+again with it first (a couple of times; the searches the pass before asked are not run
+again); when that fails too, or no rational start is found, the caller runs the
+complete search.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import replace
 from fractions import Fraction
@@ -128,6 +132,7 @@ def run_agenda(
     order = goal_groups(task)
     if len(order) < 2:
         return [], None
+    stage = _Remembered(stage)  # a pass after a restart walks the same path at first
     for restart in range(RESTARTS + 1):
         done, plan, failed = _run_order(task, order, stage, time_left, restart < RESTARTS)
         if plan is not None or failed is None or failed == order[0]:
@@ -150,6 +155,7 @@ def _run_order(
     done: list = []
     reached: list[Group] = []
     todo, postponed = list(groups), 0
+    stale: list[Group] = []  # the groups failed since the world last moved on
     while todo:
         if (left := time_left()) is not None and left <= 0:
             return [], None, None
@@ -165,8 +171,9 @@ def _run_order(
         accept = starts.accept if len(todo) > 1 else None
         out = stage(part, _share(left, len(todo) + (1 if again else 0)), accept)
         if out.status != "plan" or out.plan is None or out.report is None:
-            if len(todo) == 1 or postponed == len(groups):
-                return [], None, todo[0]
+            stale.append(todo[0])
+            if len(todo) == 1 or postponed == len(groups) or all(g in stale for g in todo):
+                return [], None, todo[0]  # (again from the same state, with less time: futile)
             todo.append(todo.pop(0))
             postponed += 1
             continue
@@ -175,6 +182,7 @@ def _run_order(
         plan = shifted(plan, out.plan, offset, end)
         done.append(out)
         reached.append(todo.pop(0))
+        stale = []
         if not todo:
             break
         rational = starts(out.plan, report)
@@ -206,6 +214,28 @@ def _share(left: float | None, searches: int) -> float | None:
     if left is None or searches <= 1:
         return left
     return min(left, max(MIN_SHARE_S, left / searches))
+
+
+class _Remembered:
+    """``stage``, asked once per start state and goal: its outcome again for a search
+    it ended (a plan, or no plan within the bound), and no search for one it ran out of
+    time on with at least as much time as it would get now (the same formula and seed
+    would fail again; a restart's pass asks the searches of the pass before it again)."""
+
+    def __init__(self, stage: Stage) -> None:
+        self.stage = stage
+        self.seen: dict[tuple, tuple[Any, float]] = {}
+
+    def __call__(self, part: ir.Task, limit: float | None, accept: Accept | None) -> Any:
+        values = frozenset(part.init_values.items())
+        key = (part.init_true, values, part.goal, accept is None)
+        wanted = math.inf if limit is None else limit
+        if key in self.seen and wanted <= self.seen[key][1]:
+            return self.seen[key][0]
+        out = self.stage(part, limit, accept)
+        ended = out.status in ("plan", "no-plan-in-bound")
+        self.seen[key] = (out, math.inf if ended else wanted)
+        return out
 
 
 class _Starts:

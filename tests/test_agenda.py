@@ -179,6 +179,23 @@ def test_the_agenda_starts_again_with_the_group_that_failed_last() -> None:
     assert [s.action for s in plan.steps] == ["(paint)", "(close)"]
 
 
+def test_a_search_is_not_asked_again_where_it_failed() -> None:
+    """Once (a), (b) and (c) hold, (x) and (y) fail from that state: neither is asked
+    again from there (it would fail again), and a restart's pass, which walks the same
+    path at first, runs none of the searches of the pass before it again."""
+    task, tried, stages, plan = _one_happening_agenda("stuck")
+    assert tried == [
+        "(x)",
+        "(y)",
+        "(a)",
+        "(a) (b)",
+        "(a) (b) (c)",
+        "(a) (b) (c) (x)",
+        "(a) (b) (c) (y)",
+    ]
+    assert stages == [] and plan is None
+
+
 def test_a_group_that_already_holds_is_not_searched() -> None:
     """With (wired) true from the start, the search for (lit) leaves both true: no
     search is run for (wired), whether it comes first in the agenda or last."""
