@@ -42,9 +42,10 @@ def timebox(
 
     began = time.monotonic()
     previous = signal.signal(signal.SIGALRM, expire)
-    outer_left, _ = signal.setitimer(signal.ITIMER_REAL, seconds, REPEAT_S)
+    # an outer box's alarm repeats too: it is given back with its interval
+    outer_left, outer_repeat = signal.setitimer(signal.ITIMER_REAL, seconds, REPEAT_S)
     if outer_left and outer_left <= seconds:  # the outer alarm comes first: keep it
-        signal.setitimer(signal.ITIMER_REAL, outer_left)
+        signal.setitimer(signal.ITIMER_REAL, outer_left, outer_repeat)
         signal.signal(signal.SIGALRM, previous)
         previous = None
     try:
@@ -55,4 +56,4 @@ def timebox(
             signal.signal(signal.SIGALRM, previous)
             if outer_left:
                 left = outer_left - (time.monotonic() - began)
-                signal.setitimer(signal.ITIMER_REAL, max(left, 1e-3))
+                signal.setitimer(signal.ITIMER_REAL, max(left, 1e-3), outer_repeat)

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from smtplan_amao.timebox import Expired, timebox
+from smtplan_amao.timebox import REPEAT_S, Expired, timebox
 
 
 class _Outer(Exception):
@@ -82,3 +82,20 @@ def test_an_expiry_swallowed_by_a_finaliser_is_raised_again() -> None:
         _SlowToFree()  # freed at once, while the alarm goes off
         while True:
             time.sleep(0.01)
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
+def test_an_outer_box_still_repeats_after_an_inner_one() -> None:
+    """An agenda search's box holds the decoder's boxes: once an inner box has given
+    the outer alarm back, an expiry of the outer swallowed by a finaliser is raised
+    again (the alarm was given back without its repeat)."""
+    began = time.monotonic()
+    with pytest.raises(_Outer), timebox(0.3, _Outer):
+        with timebox(0.05):
+            pass
+        with timebox(10):  # the outer alarm comes first: kept, with its repeat
+            assert signal.getitimer(signal.ITIMER_REAL)[1] == pytest.approx(REPEAT_S)
+        _SlowToFree()  # freed at once, while the outer alarm goes off
+        while time.monotonic() < began + 3:
+            time.sleep(0.01)
+    assert time.monotonic() - began < 3
