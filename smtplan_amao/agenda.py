@@ -25,14 +25,18 @@ its share of the time is tried again after the others, once another search has m
 the world on (from the same state, with less time, it would fail again); when the last
 one fails, or every group left has failed where the world now is, the agenda starts
 again with it first (a couple of times; the searches the pass before asked are not run
-again); when that fails too, or no rational start is found, the caller runs the
-complete search.
+again). The searches' bound may widen: the whole agenda (with its restarts) at first
+with each search up to a low bound, then one more (each search going on where its proof
+left off, the plans found given again): a bound of two or three is where a search's
+checks grow from a second to tens of seconds, and a group that needs three happenings
+from the start may need one once the others are reached, or when it goes first. When the
+last bound fails too, or no rational start is found, the caller runs the complete search.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from fractions import Fraction
 from typing import Any
@@ -56,9 +60,10 @@ RATIONAL_BUDGET_S = 1.0  # ... and seconds: after irrational crossings every ste
 MIN_SHARE_S = 2.0  # a search's least share of the time before its group is postponed
 RESTARTS = 2  # times the agenda starts again with the group that failed last first
 Accept = Callable[[Plan, ValidationReport], bool]  # may the next search start after it?
+Bounds = tuple[int, int | None]  # a search's least bound to check and its top (None: its own)
 # a search of one stage's task (task, seconds, the test its plan must pass, or None for
-# the last search): an Outcome
-Stage = Callable[[ir.Task, float | None, Accept | None], Any]
+# the last search, the bounds to check): an Outcome
+Stage = Callable[[ir.Task, float | None, Accept | None, Bounds], Any]
 
 
 def goal_groups(task: ir.Task) -> list[tuple[ir.Condition, ...]]:
@@ -120,7 +125,10 @@ Group = tuple[ir.Condition, ...]
 
 
 def run_agenda(
-    task: ir.Task, stage: Stage, time_left: Callable[[], float | None]
+    task: ir.Task,
+    stage: Stage,
+    time_left: Callable[[], float | None],
+    tops: Sequence[int | None] = (None,),
 ) -> tuple[list, Plan | None]:
     """The stages' outcomes (each with its own plan and report), the last one reaching
     the whole goal, and their plans joined in time; ([], None) when the agenda fails
@@ -128,16 +136,22 @@ def run_agenda(
     bound, or out of its share of the time) waits behind the others (as many times in
     all as there are groups): from the state they leave it may be near (a link whose
     goal needs its neighbours' rotations first). When the last group fails, the agenda
-    starts again with it first (at most :data:`RESTARTS` times)."""
-    order = goal_groups(task)
-    if len(order) < 2:
+    starts again with it first (at most :data:`RESTARTS` times); all of it once per top
+    bound of ``tops`` (None: the stage's own) while each fails."""
+    groups = goal_groups(task)
+    if len(groups) < 2:
         return [], None
     stage = _Remembered(stage)  # a pass after a restart walks the same path at first
-    for restart in range(RESTARTS + 1):
-        done, plan, failed = _run_order(task, order, stage, time_left, restart < RESTARTS)
-        if plan is not None or failed is None or failed == order[0]:
-            return done, plan
-        order = [failed, *(g for g in order if g != failed)]
+    for top in tops:  # (the searches that ended below it are given again from memory)
+        order = groups
+        for restart in range(RESTARTS + 1):
+            again = restart < RESTARTS
+            done, plan, failed = _run_order(task, order, stage, time_left, again, top)
+            if plan is not None or failed is None:
+                return done, plan
+            if failed == order[0]:
+                break
+            order = [failed, *(g for g in order if g != failed)]
     return [], None
 
 
@@ -147,6 +161,7 @@ def _run_order(
     stage: Stage,
     time_left: Callable[[], float | None],
     again: bool,
+    top: int | None,
 ) -> tuple[list, Plan | None, Group | None]:
     """One pass of the agenda in this order: (outcomes, plan, None) when it reaches the
     goal, else ([], None, the last group that failed, or None if another cause)."""
@@ -169,7 +184,7 @@ def _run_order(
         part = stage_task(task, true, values, goal)
         starts = _Starts(part)  # a search with groups after it must end where one can start
         accept = starts.accept if len(todo) > 1 else None
-        out = stage(part, _share(left, len(todo) + (1 if again else 0)), accept)
+        out = stage(part, _share(left, len(todo) + (1 if again else 0)), accept, top)
         if out.status != "plan" or out.plan is None or out.report is None:
             stale.append(todo[0])
             if len(todo) == 1 or postponed == len(groups) or all(g in stale for g in todo):
@@ -217,24 +232,32 @@ def _share(left: float | None, searches: int) -> float | None:
 
 
 class _Remembered:
-    """``stage``, asked once per start state and goal: its outcome again for a search
-    it ended (a plan, or no plan within the bound), and no search for one it ran out of
-    time on with at least as much time as it would get now (the same formula and seed
-    would fail again; a restart's pass asks the searches of the pass before it again)."""
+    """``stage``, asked once per start state and goal: its plan again, its "no plan"
+    again up to the top it searched (above it, the search goes on from the next bound),
+    and no search for one it ran out of time on with at least as much time as it would
+    get now (the same formula and seed would fail again; a restart's pass asks the
+    searches of the pass before it again)."""
 
     def __init__(self, stage: Stage) -> None:
         self.stage = stage
-        self.seen: dict[tuple, tuple[Any, float]] = {}
+        self.seen: dict[tuple, tuple[Any, float, float]] = {}  # outcome, seconds, proven
 
-    def __call__(self, part: ir.Task, limit: float | None, accept: Accept | None) -> Any:
+    def __call__(
+        self, part: ir.Task, limit: float | None, accept: Accept | None, top: int | None
+    ) -> Any:
         values = frozenset(part.init_values.items())
         key = (part.init_true, values, part.goal, accept is None)
         wanted = math.inf if limit is None else limit
-        if key in self.seen and wanted <= self.seen[key][1]:
-            return self.seen[key][0]
-        out = self.stage(part, limit, accept)
-        ended = out.status in ("plan", "no-plan-in-bound")
-        self.seen[key] = (out, math.inf if ended else wanted)
+        high = math.inf if top is None else top
+        out, had, proven = self.seen.get(key, (None, 0.0, -1.0))  # proven: no plan up to it
+        if out is not None and (out.status == "plan" or high <= proven):
+            return out
+        if out is not None and out.status != "no-plan-in-bound" and wanted <= had:
+            return out
+        out = self.stage(part, limit, accept, (int(proven) + 1, top))
+        if out.status == "no-plan-in-bound":
+            proven = high
+        self.seen[key] = (out, wanted, proven)
         return out
 
 

@@ -51,6 +51,7 @@ class EncodingConfig:
     rounds_on_rejection: int = 2  # ... switched on in place once the validator rejects a model
     goal_agenda: bool = False  # satisficing: the goal's groups reached one search at a time
     agenda_bound: int = 6  # ... each search up to this many happenings, else the whole search
+    agenda_first_bound: int = -1  # ... at first this many, raised by one as all fail (-1: off)
     agenda_wait_points: int = 8  # ... each with at most this many waiting points
     agenda_wait_s: float = 0.4  # ... found in at most this many seconds of simulation
     agenda_trim_s: float = 0.0  # ... each plan trimmed for at most this long (0: not at all)
@@ -91,6 +92,11 @@ class EncodingConfig:
             raise InputError(
                 "bound_offset must be at least 0 and below bound_stride",
                 found=f"bound_offset = {self.bound_offset}, bound_stride = {self.bound_stride}",
+            )
+        if not -1 <= self.agenda_first_bound <= self.agenda_bound:
+            raise InputError(
+                "agenda_first_bound must be between -1 (off) and agenda_bound",
+                found=f"agenda_first_bound = {self.agenda_first_bound}",
             )
         if self.agenda_race_seed < 0:
             raise InputError(

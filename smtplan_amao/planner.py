@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from . import ir
-from .agenda import run_agenda
+from .agenda import Bounds, run_agenda
 from .agenda_race import race_search
 from .backend_registry import make_backend
 from .decode import NoRationalSchedule, RejectedModel, block_pattern, decode, tidy_times
@@ -103,7 +103,8 @@ def _plan_agenda(
     budget = min(config.wait_budget_s, config.agenda_wait_s)  # MCUA: sympy's exact roots
     each = replace(config, goal_agenda=False, wait_points=waits, wait_budget_s=budget)
     b = search.bounds
-    cap = range(b.start, min(b.stop, config.agenda_bound + 1), b.step)
+    first = config.agenda_first_bound  # the searches' top bound, raised one at a time
+    tops = range(config.agenda_bound if first < 0 else first, config.agenda_bound + 1)
 
     searches = [0]
 
@@ -112,7 +113,13 @@ def _plan_agenda(
         if search.on_bound is not None:
             search.on_bound(record)
 
-    def stage(part: ir.Task, limit: float | None, accept: Any) -> Outcome:
+    def stage(part: ir.Task, limit: float | None, accept: Any, bounds: Bounds) -> Outcome:
+        least, top = bounds
+        most = config.agenda_bound if top is None else top
+        cap = range(b.start, min(b.stop, most + 1), b.step)
+        cap = cap[sum(1 for n in cap if n < least) :]  # below ``least``: proved without a plan
+        if not cap:
+            return Outcome("no-plan-in-bound")
         searches[0] += 1
         accept = accept if config.agenda_rational_ends else None
 
@@ -138,7 +145,7 @@ def _plan_agenda(
 
         return race_search(each, search.backend, one)
 
-    stages, plan = run_agenda(task, stage, lambda: _time_left(deadline))
+    stages, plan = run_agenda(task, stage, lambda: _time_left(deadline), tops)
     if plan is None or (report := validate(task, plan)).failure is not None:
         return None
     out = Outcome("plan", sum(s.bound or 0 for s in stages), plan, report)

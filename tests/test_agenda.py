@@ -6,6 +6,7 @@ import json
 from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -13,7 +14,7 @@ from smtplan_amao import ir
 from smtplan_amao.agenda import goal_groups, rational_values, run_agenda, shifted
 from smtplan_amao.cli import main
 from smtplan_amao.encoding_config import EncodingConfig, get_preset
-from smtplan_amao.errors import ExitCode
+from smtplan_amao.errors import ExitCode, InputError
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import Plan, PlanStep, read_plan
 from smtplan_amao.planner import plan_task
@@ -46,7 +47,7 @@ def test_the_agenda_reaches_the_goal_in_several_searches_and_the_plan_validates(
     task = _task("nog-modified", "modified/nog/n06-t2")
     searches: list[ir.Task] = []
 
-    def stage(part: ir.Task, limit: float | None, accept):
+    def stage(part: ir.Task, limit: float | None, accept, bounds):
         searches.append(part)
         return plan_task(part, EncodingConfig(trim_plan=False), bounds=range(7))
 
@@ -82,7 +83,7 @@ def test_a_goal_of_one_group_is_left_to_the_complete_search() -> None:
     task = _task("nog-modified", "modified/nog/n03-t1")
     assert isinstance(task.goal, ir.And)
     one = replace(task, goal=task.goal.items[0])
-    assert run_agenda(one, lambda part, limit, accept: None, lambda: None) == ([], None)
+    assert run_agenda(one, lambda part, limit, accept, bounds: None, lambda: None) == ([], None)
 
 
 def test_stages_are_joined_in_time_and_irrational_states_stop_the_agenda() -> None:
@@ -152,7 +153,7 @@ def _one_happening_agenda(name: str) -> tuple[ir.Task, list[str], list, Plan | N
     task = load_task(fixtures / f"{name}-domain.pddl", fixtures / f"{name}-problem.pddl")
     tried: list[str] = []
 
-    def stage(part: ir.Task, limit: float | None, accept):
+    def stage(part: ir.Task, limit: float | None, accept, bounds):
         tried.append(" ".join(c.name for c in conjuncts(part.goal)))
         each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
         return plan_task(part, each, bounds=range(1), stage=True)
@@ -206,7 +207,7 @@ def test_a_group_that_already_holds_is_not_searched() -> None:
         wired_first = replace(task, init_true=frozenset({"(wired)"}), goal=ir.And(goal))
         tried: list[str] = []
 
-        def stage(part: ir.Task, limit: float | None, accept, tried: list[str] = tried):
+        def stage(part: ir.Task, limit: float | None, accept, bounds, tried: list[str] = tried):
             tried.append(" ".join(c.name for c in conjuncts(part.goal)))
             each = replace(ONE_HAPPENING, goal_agenda=False, trim_plan=False)
             return plan_task(part, each, bounds=range(2), stage=True)
@@ -409,3 +410,41 @@ def test_a_search_past_its_share_of_the_time_is_stopped(monkeypatch) -> None:
     assert overran and all(seconds < 1 for seconds in overran)
     assert outcome.status == "plan" and not outcome.reason.startswith("goal agenda")
     assert validate(task, outcome.plan).valid
+
+
+def _searched(name: str, config: EncodingConfig) -> tuple[ir.Task, Any, list[tuple[int, int]]]:
+    """A fixture planned with ``config``: the task, the outcome and the (search, bound)
+    of every check."""
+    fixtures = ROOT / "tests/fixtures/agenda"
+    task = load_task(fixtures / f"{name}-domain.pddl", fixtures / f"{name}-problem.pddl")
+    checks: list[tuple[int, int]] = []
+    outcome = plan_task(
+        task, config, bounds=range(3), on_bound=lambda r: checks.append((r.search, r.bound))
+    )
+    return task, outcome, checks
+
+
+def test_a_widening_agenda_reaches_the_group_nearest_first() -> None:
+    """(lit) comes first and needs two happenings from the start, one once (wired)
+    holds: searches of at most one happening at first reach (wired) and then (lit);
+    of two from the start, the first search reaches both."""
+    two = replace(ONE_HAPPENING, agenda_bound=1, trim_plan=False)
+    task, outcome, checks = _searched("postpone", replace(two, agenda_first_bound=0))
+    assert checks == [(1, 0), (2, 0), (3, 0)] and validate(task, outcome.plan).valid
+    task, outcome, checks = _searched("postpone", two)
+    assert checks == [(1, 0), (1, 1)] and validate(task, outcome.plan).valid
+
+
+def test_a_widened_search_goes_on_from_the_bound_its_proof_reached() -> None:
+    """Every group needs two happenings: the searches of one fail (and the restarts ask
+    none again), then the first group's search checks its second happening only."""
+    config = replace(ONE_HAPPENING, agenda_bound=1, agenda_first_bound=0, trim_plan=False)
+    task, outcome, checks = _searched("widen", config)
+    assert checks == [(1, 0), (2, 0), (3, 1), (4, 0), (4, 1)]
+    assert outcome.reason == "goal agenda: 2 searches" and validate(task, outcome.plan).valid
+
+
+def test_a_first_bound_above_the_agendas_is_refused() -> None:
+    with pytest.raises(InputError):
+        EncodingConfig(goal_agenda=True, agenda_bound=2, agenda_first_bound=3)
+    assert get_preset("agenda-widen").agenda_first_bound == 1
