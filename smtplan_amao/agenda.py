@@ -142,11 +142,12 @@ def run_agenda(
     if len(groups) < 2:
         return [], None
     stage = _Remembered(stage)  # a pass after a restart walks the same path at first
+    starts: dict[tuple, _Starts] = {}  # ... and its plans' starts are found once
     for top in tops:  # (the searches that ended below it are given again from memory)
         order = groups
         for restart in range(RESTARTS + 1):
             again = restart < RESTARTS
-            done, plan, failed = _run_order(task, order, stage, time_left, again, top)
+            done, plan, failed = _run_order(task, order, stage, starts, time_left, again, top)
             if plan is not None or failed is None:
                 return done, plan
             if failed == order[0]:
@@ -159,6 +160,7 @@ def _run_order(
     task: ir.Task,
     groups: list[Group],
     stage: Stage,
+    starts_of: dict[tuple, _Starts],
     time_left: Callable[[], float | None],
     again: bool,
     top: int | None,
@@ -182,7 +184,8 @@ def _run_order(
             break
         goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
-        starts = _Starts(part)  # a search with groups after it must end where one can start
+        # a search with groups after it must end where one can start
+        starts = starts_of.setdefault(_search_key(part), _Starts(part))
         accept = starts.accept if len(todo) > 1 else None
         out = stage(part, _share(left, len(todo) + (1 if again else 0)), accept, top)
         if out.status != "plan" or out.plan is None or out.report is None:
@@ -231,6 +234,11 @@ def _share(left: float | None, searches: int) -> float | None:
     return min(left, max(MIN_SHARE_S, left / searches))
 
 
+def _search_key(part: ir.Task) -> tuple:
+    """A search's start state and goal, the same in every pass that asks for it."""
+    return part.init_true, frozenset(part.init_values.items()), part.goal
+
+
 class _Remembered:
     """``stage``, asked once per start state and goal: its plan again, its "no plan"
     again up to the top it searched (above it, the search goes on from the next bound),
@@ -245,8 +253,7 @@ class _Remembered:
     def __call__(
         self, part: ir.Task, limit: float | None, accept: Accept | None, top: int | None
     ) -> Any:
-        values = frozenset(part.init_values.items())
-        key = (part.init_true, values, part.goal, accept is None)
+        key = (*_search_key(part), accept is None)
         wanted = math.inf if limit is None else limit
         high = math.inf if top is None else top
         out, had, proven = self.seen.get(key, (None, 0.0, -1.0))  # proven: no plan up to it
