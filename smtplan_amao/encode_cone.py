@@ -12,17 +12,19 @@ from __future__ import annotations
 from dataclasses import replace
 
 from . import ir
+from .identity import by_identity
 from .simplify import cond_names
 
 Operator = ir.GroundAction | ir.GroundEvent | ir.GroundProcess
 
 
-def cond_vars(cond: ir.Condition) -> set[str]:
+def cond_vars(cond: ir.Condition) -> frozenset[str]:
     """Atoms and fluents a condition reads."""
     return cond_names(cond)
 
 
-def effect_writes(effects: tuple[ir.Effect, ...]) -> set[str]:
+@by_identity()  # an operator's effects are shared by every search's copy of the task
+def effect_writes(effects: tuple[ir.Effect, ...]) -> frozenset[str]:
     out: set[str] = set()
     for eff in effects:
         if isinstance(eff, ir.BoolEffect):
@@ -31,7 +33,7 @@ def effect_writes(effects: tuple[ir.Effect, ...]) -> set[str]:
             out.add(eff.fluent)
         else:
             out |= effect_writes(eff.effects)
-    return out
+    return frozenset(out)
 
 
 def effect_reads(effects: tuple[ir.Effect, ...]) -> set[str]:
@@ -46,14 +48,16 @@ def effect_reads(effects: tuple[ir.Effect, ...]) -> set[str]:
     return out
 
 
-def writes(op: Operator) -> set[str]:
+@by_identity()
+def writes(op: Operator) -> frozenset[str]:
     out = effect_writes(op.effects)
     if isinstance(op, ir.GroundProcess):
         out |= {r.fluent for r in op.rates}
     return out
 
 
-def reads(op: Operator) -> set[str]:
+@by_identity()
+def reads(op: Operator) -> frozenset[str]:
     out = cond_vars(op.precondition) | effect_reads(op.effects)
     if isinstance(op, ir.GroundProcess):
         out |= {v for r in op.rates for v in r.rate.variables()}
@@ -99,23 +103,11 @@ def cone_of_influence(task: ir.Task, also: frozenset[str] = frozenset()) -> ir.T
     """The task restricted to what can matter to the goal (and to the fluents ``also``,
     e.g. those of a metric to optimise)."""
     keep = relevant_vars(task, also)
-    actions = tuple(
-        replace(a, effects=_strip(a.effects, keep)) for a in task.actions if writes(a) & keep
-    )
+    actions = tuple(_kept(a, keep) for a in task.actions if writes(a) & keep)
     events = tuple(  # an event reading only kept variables may still livelock: keep it
-        replace(e, effects=_strip(e.effects, keep))
-        for e in task.events
-        if writes(e) & keep or cond_vars(e.precondition) <= keep
+        _kept(e, keep) for e in task.events if writes(e) & keep or cond_vars(e.precondition) <= keep
     )
-    processes = tuple(
-        replace(
-            p,
-            rates=tuple(r for r in p.rates if r.fluent in keep),
-            effects=_strip(p.effects, keep),
-        )
-        for p in task.processes
-        if writes(p) & keep
-    )
+    processes = tuple(_kept(p, keep) for p in task.processes if writes(p) & keep)
     return replace(
         task,
         atoms=tuple(a for a in task.atoms if a in keep),
@@ -124,3 +116,14 @@ def cone_of_influence(task: ir.Task, also: frozenset[str] = frozenset()) -> ir.T
         events=events,
         processes=processes,
     )
+
+
+def _kept(op: Operator, keep: set[str]) -> Operator:
+    """``op`` without its effects (and rates) on variables outside ``keep``: the same
+    object when it has none (what is memoised on it serves every cone that keeps it)."""
+    if writes(op) <= keep:
+        return op
+    if isinstance(op, ir.GroundProcess):
+        rates = tuple(r for r in op.rates if r.fluent in keep)
+        return replace(op, rates=rates, effects=_strip(op.effects, keep))
+    return replace(op, effects=_strip(op.effects, keep))

@@ -28,12 +28,16 @@ def act_symbol(process: GroundProcess) -> str:
 
 def vector_field(processes: tuple[GroundProcess, ...]) -> dict[str, Poly]:
     """``F(f)`` for every fluent that some process moves."""
-    field: dict[str, Poly] = {}
+    sums: dict[str, dict[Monomial, Fraction]] = {}  # summed as terms, not as Polys: a
+    # fluent moved by hundreds of processes (32 links) would be rebuilt at each addition
     for proc in processes:
         act = Poly.var(act_symbol(proc))
         for term in proc.rates:
-            field[term.fluent] = field.get(term.fluent, Poly()) + act * term.rate
-    return {f: reduce_acts(p) for f, p in sorted(field.items()) if p.terms}
+            into = sums.setdefault(term.fluent, {})
+            for mono, coeff in (act * term.rate).terms.items():
+                into[mono] = into.get(mono, Fraction(0)) + coeff
+    field = {f: Poly(terms) for f, terms in sorted(sums.items())}
+    return {f: reduce_acts(p) for f, p in field.items() if p.terms}
 
 
 def _reduce_monomial(mono: Monomial) -> Monomial:

@@ -175,6 +175,8 @@ def _tokens_private(task: ir.Task, wrap: Wrap) -> bool:
     by reset events (precondition: the flipped literals; effect: restore them); nothing
     but those events reads them, and no action or process writes them."""
     atoms = {a for a, _ in wrap.tokens}
+    if not atoms:  # (no literal for anything else to touch)
+        return True
     for ev in task.events:
         if not atoms & (cond_vars(ev.precondition) | effect_writes(ev.effects)):
             continue

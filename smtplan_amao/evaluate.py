@@ -22,6 +22,7 @@ from typing import Any
 
 from . import ir
 from .errors import InputError
+from .identity import by_identity
 from .poly import Poly
 from .roots import Num, exact_sign, normalize, num_str
 
@@ -134,21 +135,13 @@ def holds_with(cond: ir.Condition, state: State, sign_of: Any) -> bool:
 
 
 Test = Callable[[frozenset[str], Any], bool]  # (true atoms, sign_of) -> truth
-_COMPILED: dict[int, tuple[ir.Condition, Test]] = {}  # id -> (the condition, kept alive)
-_COMPILED_SIZE = 1 << 16
 
 
+@by_identity()
 def _compiled(cond: ir.Condition) -> Test:
     """``cond`` as a closure, built once per condition object (the simulator asks the
     same preconditions at every cascade level: no dispatch on the tree each time)."""
-    found = _COMPILED.get(id(cond))
-    if found is not None and found[0] is cond:
-        return found[1]
-    test = _compile(cond)
-    if len(_COMPILED) >= _COMPILED_SIZE:
-        _COMPILED.clear()
-    _COMPILED[id(cond)] = (cond, test)
-    return test
+    return _compile(cond)
 
 
 def _compile(cond: ir.Condition) -> Test:
@@ -165,11 +158,17 @@ def _compile(cond: ir.Condition) -> Test:
         inner = _compiled(cond.item)
         return lambda true, sign_of: not inner(true, sign_of)
     if isinstance(cond, (ir.And, ir.Or)):
-        parts, decisive = tuple(_compiled(c) for c in cond.items), isinstance(cond, ir.Or)
+        parts, decisive = tuple(_part(c) for c in cond.items), isinstance(cond, ir.Or)
 
         def junction(true: frozenset[str], sign_of: Any) -> bool:
-            for part in parts:  # left to right, stopping as soon as the value is known
-                if part(true, sign_of) is decisive:
+            for kind, item, test in parts:  # left to right, stopping once the value is known
+                if kind is _ATOM:
+                    truth = item in true
+                elif kind is _COMPARE:
+                    truth = test(sign_of(item))
+                else:
+                    truth = item(true, sign_of)
+                if truth is decisive:
                     return decisive
             return not decisive
 
@@ -177,15 +176,30 @@ def _compile(cond: ir.Condition) -> Test:
     raise TypeError(f"not a condition: {cond!r}")
 
 
-def compares_in(cond: ir.Condition) -> list[ir.Compare]:
+_ATOM, _COMPARE, _OTHER = "atom", "compare", "other"
+
+
+def _part(cond: ir.Condition) -> tuple[str, Any, Any]:
+    """A junction's item, its two commonest kinds read inline (the preconditions of a
+    32-link task are a thousand conjunctions of atoms and comparisons, read at every
+    cascade level: a call per item was most of the validator's time there)."""
+    if isinstance(cond, ir.Atom):
+        return _ATOM, cond.name, None
+    if isinstance(cond, ir.Compare):
+        return _COMPARE, cond, _SIGN_TESTS[cond.op]
+    return _OTHER, _compiled(cond), None
+
+
+@by_identity()  # (the simulator asks it of every live precondition at every step)
+def compares_in(cond: ir.Condition) -> tuple[ir.Compare, ...]:
     """Every comparison in a condition tree (for root finding)."""
     if isinstance(cond, ir.Compare):
-        return [cond]
+        return (cond,)
     if isinstance(cond, ir.Not):
         return compares_in(cond.item)
     if isinstance(cond, (ir.And, ir.Or)):
-        return [c for item in cond.items for c in compares_in(item)]
-    return []
+        return tuple(c for item in cond.items for c in compares_in(item))
+    return ()
 
 
 def flatten_effects(effects: Iterable[ir.Effect], state: State) -> list[ir.Effect]:

@@ -15,10 +15,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from . import ir
+from .identity import by_identity
 from .simplify import conjuncts
-
-_CACHE: dict[int, Gates] = {}  # id of an operator tuple -> its gates (the tuple kept alive)
-_CACHE_SIZE = 64
 
 
 @dataclass(frozen=True)
@@ -51,11 +49,9 @@ def gate(cond: ir.Condition) -> tuple[frozenset[str], frozenset[str]]:
     return frozenset(pos), frozenset(neg)
 
 
+@by_identity(64)
 def gates_of(ops: Sequence[Any]) -> Gates:
     """The gates of ``ops`` (each with a ``precondition``), built once per sequence."""
-    found = _CACHE.get(id(ops))
-    if found is not None and found.ops is ops:
-        return found
     needs = tuple(gate(op.precondition) for op in ops)
     counts: dict[str, int] = {}
     for pos, _ in needs:
@@ -69,11 +65,7 @@ def gates_of(ops: Sequence[Any]) -> Gates:
             continue  # the rarest atom: the fewest operators looked at for it
         rarest = min(pos, key=lambda a: (counts[a], a))
         watch.setdefault(rarest, []).append(i)
-    if len(_CACHE) >= _CACHE_SIZE:
-        _CACHE.clear()
-    built = Gates(ops, needs, {a: tuple(v) for a, v in watch.items()}, tuple(ungated))
-    _CACHE[id(ops)] = built
-    return built
+    return Gates(ops, needs, {a: tuple(v) for a, v in watch.items()}, tuple(ungated))
 
 
 def open_ops(ops: Sequence[Any], true: frozenset[str]) -> list[Any]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 
 from . import ir
+from .identity import by_identity
 from .poly import Poly
 
 _NEGATED = {"<": ">=", "<=": ">", "=": "!=", "!=": "=", ">=": "<", ">": "<="}
@@ -50,16 +51,30 @@ def negate(c: ir.Condition) -> ir.Condition:
     return ir.Not(c)
 
 
-def cond_names(cond: ir.Condition, atoms: bool = True) -> set[str]:
+def cond_names(cond: ir.Condition, atoms: bool = True) -> frozenset[str]:
     """The fluents a condition compares (and, with ``atoms``, the atoms it reads)."""
+    return _names_read(cond) if atoms else _fluents_read(cond)
+
+
+@by_identity()  # asked of the same preconditions by every search's cone and encoder
+def _names_read(cond: ir.Condition) -> frozenset[str]:
+    return frozenset(_walk_names(cond, True))
+
+
+@by_identity()
+def _fluents_read(cond: ir.Condition) -> frozenset[str]:
+    return frozenset(_walk_names(cond, False))
+
+
+def _walk_names(cond: ir.Condition, atoms: bool) -> set[str]:
     if isinstance(cond, ir.Atom):
         return {cond.name} if atoms else set()
     if isinstance(cond, ir.Compare):
         return set(cond.expr.variables())
     if isinstance(cond, ir.Not):
-        return cond_names(cond.item, atoms)
+        return _walk_names(cond.item, atoms)
     if isinstance(cond, (ir.And, ir.Or)):
-        return set().union(*(cond_names(c, atoms) for c in cond.items))
+        return set().union(*(_walk_names(c, atoms) for c in cond.items))
     return set()
 
 

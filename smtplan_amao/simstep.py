@@ -18,6 +18,7 @@ from . import ir
 from .evaluate import ExactSigns, State, compares_in, exact_signs, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, check_reads, trajectories
 from .gates import open_ops
+from .identity import by_identity
 from .poly import Poly
 from .roots import Num, compare, exact_sign, normalize
 from .roots_window import roots_in
@@ -187,20 +188,50 @@ def _single_fluent(expr: Poly) -> str | None:
 
 def maybe(cond: ir.Condition, state: State) -> bool | None:
     """Three-valued truth with every comparison unknown (None): the Boolean part only."""
+    return _boolean_part(cond)(state.true)
+
+
+@by_identity()  # asked of every operator at every step of a simulation
+def _boolean_part(cond: ir.Condition) -> Callable[[frozenset[str]], bool | None]:
     if isinstance(cond, ir.Truth):
-        return cond.value
+        fixed = cond.value
+        return lambda true: fixed
     if isinstance(cond, ir.Atom):
-        return cond.name in state.true
+        name = cond.name
+        return lambda true: name in true
+    if isinstance(cond, ir.Compare):
+        return lambda true: None
     if isinstance(cond, ir.Not):
-        inner = maybe(cond.item, state)
-        return None if inner is None else not inner
+        inner = _boolean_part(cond.item)
+        return lambda true: None if (x := inner(true)) is None else not x
+    if isinstance(cond, ir.And) and all(
+        _literal(c) or isinstance(c, ir.Compare) for c in cond.items
+    ):
+        # the common precondition, a conjunction of flags and comparisons: two set tests
+        need = frozenset(c.name for c in cond.items if isinstance(c, ir.Atom))
+        shut = frozenset(c.item.name for c in cond.items if isinstance(c, ir.Not))
+        rest = None if any(isinstance(c, ir.Compare) for c in cond.items) else True
+        return lambda true: rest if need <= true and shut.isdisjoint(true) else False
     if isinstance(cond, (ir.And, ir.Or)):
-        parts = [maybe(c, state) for c in cond.items]
-        decisive = isinstance(cond, ir.Or)  # the value that decides the connective
-        if decisive in parts:
-            return decisive
-        return None if None in parts else not decisive
-    return None
+        parts, decisive = tuple(_boolean_part(c) for c in cond.items), isinstance(cond, ir.Or)
+
+        def junction(true: frozenset[str]) -> bool | None:
+            unknown = False
+            for part in parts:  # the value that decides the connective, or unknown
+                found = part(true)
+                if found is decisive:
+                    return decisive
+                unknown = unknown or found is None
+            return None if unknown else not decisive
+
+        return junction
+    raise TypeError(f"not a condition: {cond!r}")
+
+
+def _literal(cond: ir.Condition) -> bool:
+    return isinstance(cond, ir.Atom) or (
+        isinstance(cond, ir.Not) and isinstance(cond.item, ir.Atom)
+    )
 
 
 def _candidates(

@@ -3,10 +3,13 @@ fail on elsewhere: an atom that an event and a process's Boolean effect both wri
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
+from smtplan_amao import ir
 from smtplan_amao.encode_cone import cone_of_influence
 from smtplan_amao.pipeline import load_task
+from smtplan_amao.poly import Poly
 
 DOMAIN = """
 (define (domain fight)
@@ -51,3 +54,21 @@ def test_cone_keeps_an_atom_an_event_and_a_process_fight_over(tmp_path: Path) ->
     assert "(land)" in {e.name for e in cone.events}
     (fall,) = [p for p in cone.processes if p.name == "(fall)"]
     assert fall.effects and fall.rates
+
+
+def test_an_operator_the_cone_keeps_whole_is_the_same_object(tmp_path: Path) -> None:
+    """What is memoised on an operator (the names it reads, its compiled precondition)
+    then serves every search's cone; one that loses a rate is a new operator."""
+    task = _task(tmp_path)
+    cone = cone_of_influence(task)
+    (go,) = cone.actions
+    assert go is task.action("(go)")
+    assert all(any(p is q for q in task.processes) for p in cone.processes)
+    (run,) = [p for p in task.processes if p.name == "(run)"]
+    both = replace(run, rates=(*run.rates, replace(run.rates[0], fluent="(h)")))
+    wide = replace(task, processes=(both, *task.processes[1:]))
+    (kept,) = [p for p in cone_of_influence(wide).processes if p.name == "(run)"]
+    assert kept is both  # (h) is in the cone (``fall`` sets the fought-over flag)
+    narrow = replace(wide, goal=ir.Compare(">=", Poly.var("(x)") - 5), events=())
+    (cut,) = [p for p in cone_of_influence(narrow).processes if p.name == "(run)"]
+    assert cut is not both and [r.fluent for r in cut.rates] == ["(x)"]

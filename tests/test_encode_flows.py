@@ -28,3 +28,24 @@ def test_the_memo_follows_the_entries_the_motion_reads() -> None:
     faster = trajectory(Poly.var(X), {X: ACT_P * Poly.var(V), V: ACT_P * 5}, 3)
     assert faster != first
     assert faster.terms[(("@act:(p)", 1), (TAU, 2))] == Fraction(5, 2)
+
+
+def test_the_field_sums_every_process_rate_on_a_fluent() -> None:
+    """Many processes move one fluent (the last link of 32): their guarded terms are
+    summed once; a process whose rates on a fluent cancel adds nothing to it."""
+    from smtplan_amao import ir
+    from smtplan_amao.encode_flows import vector_field
+
+    def proc(name: str, *rates: tuple[str, Poly]) -> ir.GroundProcess:
+        terms = tuple(ir.RateTerm(f, r) for f, r in rates)
+        return ir.GroundProcess(name, ir.TRUE, terms, ())
+
+    movers = [proc(f"(p{n})", (X, Poly.const(n + 1))) for n in range(40)]
+    still = proc("(q)", (Y, Poly.const(2)), (Y, Poly.const(-2)))
+    field = vector_field((*movers, still, proc("(r)", (V, Poly.var(X)))))
+    want = Poly()
+    for n in range(40):
+        want = want + Poly.var(f"@act:(p{n})") * (n + 1)
+    assert field[X] == want
+    assert Y not in field
+    assert field[V] == Poly.var("@act:(r)") * Poly.var(X)

@@ -145,3 +145,15 @@ def test_compiled_conditions_are_read_as_the_tree_says() -> None:
         sign = rng.choice([-1, 0, 1])
         state = State(true, {})
         assert holds_with(cond, state, lambda c, s=sign: s) == plain(cond, true, sign)
+
+
+def test_a_junction_reads_its_items_left_to_right() -> None:
+    """An item after the one that decides is not read (a comparison of a fluent with no
+    value, or the divisor guards that come first), an item before it is."""
+    unknown = ir.Compare(">", Poly.var("(u)"))
+    assert holds(ir.And((ir.Atom("(q)"), unknown)), S) is False
+    assert holds(ir.Or((ir.Atom("(p)"), unknown)), S) is True
+    with pytest.raises(UndefinedFluent):
+        holds(ir.And((unknown, ir.Atom("(q)"))), S)
+    with pytest.raises(UndefinedFluent):
+        holds(ir.And((ir.Atom("(p)"), ir.Compare(">", a), unknown)), S)

@@ -49,3 +49,49 @@ def test_right_limit_signs_follow_the_motion_only_at_zero() -> None:
     assert sign_of(ir.Compare(">", Poly.var("y") - 1)) == 0  # not moving
     with pytest.raises(UndefinedFluent):  # a rate reading a fluent without a value
         right_signs(state, {"x": Poly.var("z")})
+
+
+def test_the_boolean_part_is_read_as_the_tree_says() -> None:
+    """``maybe``: comparisons unknown, the flags decide where they can (compiled once
+    per condition; a conjunction of literals and comparisons read as two set tests)."""
+    import random
+
+    from smtplan_amao import ir
+    from smtplan_amao.evaluate import State
+    from smtplan_amao.simstep import maybe
+
+    rng = random.Random(5)
+    atoms = [ir.Atom(a) for a in "abc"]
+    leaves = [*atoms, *(ir.Not(a) for a in atoms), ir.Compare(">", Poly.var("x")), ir.TRUE]
+
+    def tree(depth: int) -> ir.Condition:
+        if depth == 0 or rng.random() < 0.3:
+            return rng.choice([*leaves, ir.FALSE])
+        kind = rng.choice(["not", "and", "or", "flat"])
+        if kind == "not":
+            return ir.Not(tree(depth - 1))
+        if kind == "flat":  # the fast path's shape
+            return ir.And(tuple(rng.choice(leaves[:-1]) for _ in range(rng.randint(1, 4))))
+        items = tuple(tree(depth - 1) for _ in range(rng.randint(1, 3)))
+        return ir.And(items) if kind == "and" else ir.Or(items)
+
+    def plain(cond: ir.Condition, true: frozenset[str]) -> bool | None:
+        if isinstance(cond, ir.Truth):
+            return cond.value
+        if isinstance(cond, ir.Atom):
+            return cond.name in true
+        if isinstance(cond, ir.Compare):
+            return None
+        if isinstance(cond, ir.Not):
+            inner = plain(cond.item, true)
+            return None if inner is None else not inner
+        parts = [plain(c, true) for c in cond.items]
+        decisive = isinstance(cond, ir.Or)
+        if decisive in parts:
+            return decisive
+        return None if None in parts else not decisive
+
+    for _ in range(400):
+        cond = tree(3)
+        true = frozenset(a for a in "abc" if rng.random() < 0.5)
+        assert maybe(cond, State(true, {})) == plain(cond, true), cond
