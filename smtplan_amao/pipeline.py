@@ -15,6 +15,7 @@ from . import ir
 from .constants import fold_constants
 from .errors import InputError, Position
 from .instantiate import instantiate
+from .intern import intern_task
 from .read_common import Context, Warning_
 from .read_domain import read_domain
 from .read_problem import read_problem
@@ -66,6 +67,8 @@ def load_task(
         task = instantiate(domain, problem, Context(("grounding",), ctx.warnings))
     with timed(timings, "fold"):
         task = fold_constants(task)
+    with timed(timings, "intern"):
+        task = intern_task(task)
     if warnings is not None:
         warnings.extend(ctx.warnings)
     return task
