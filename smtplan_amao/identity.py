@@ -35,7 +35,6 @@ def by_identity(size: int = 1 << 16) -> Callable[[Callable[[Any], R]], Callable[
             table[id(arg)] = (arg, out)
             return out
 
-        memo.cache_clear = table.clear  # type: ignore[attr-defined]
         return memo
 
     return wrap

@@ -13,9 +13,8 @@ from __future__ import annotations
 from dataclasses import replace
 
 from . import ir
+from .encode_cone import Operator
 from .poly import Poly
-
-Operator = ir.GroundAction | ir.GroundEvent | ir.GroundProcess
 
 
 def intern_task(task: ir.Task) -> ir.Task:
