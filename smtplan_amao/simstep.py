@@ -17,7 +17,7 @@ from typing import Any
 from . import ir
 from .evaluate import ExactSigns, State, compares_in, exact_signs, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, check_reads, trajectories
-from .gates import open_ops
+from .gates import gate, open_ops
 from .identity import by_identity
 from .poly import Poly
 from .roots import Num, compare, exact_sign, normalize
@@ -208,8 +208,7 @@ def _boolean_part(cond: ir.Condition) -> Callable[[frozenset[str]], bool | None]
         _literal(c) or isinstance(c, ir.Compare) for c in cond.items
     ):
         # the common precondition, a conjunction of flags and comparisons: two set tests
-        need = frozenset(c.name for c in cond.items if isinstance(c, ir.Atom))
-        shut = frozenset(c.item.name for c in cond.items if isinstance(c, ir.Not))
+        need, shut = gate(cond)
         rest = None if any(isinstance(c, ir.Compare) for c in cond.items) else True
         return lambda true: rest if need <= true and shut.isdisjoint(true) else False
     if isinstance(cond, (ir.And, ir.Or)):
