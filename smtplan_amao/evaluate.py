@@ -68,6 +68,15 @@ def initial_state(task: ir.Task) -> State:
 
 def value(poly: Poly, state: State) -> Num:
     """Exact value of ``poly`` in ``state``; UndefinedFluent if a fluent has no value."""
+    form = poly.linear_form()
+    if form is not None:  # a threshold, mostly: read straight from the state
+        values, (total, pairs) = state.values, form
+        for name, a in pairs:
+            x = values.get(name)
+            if x is None:
+                raise UndefinedFluent(f"fluent {name} has no value", found=str(poly))
+            total = total + x if a == 1 else total + a * x
+        return total if type(total) is Fraction else normalize(total)
 
     def lookup(name: str) -> Num:
         if name not in state.values:

@@ -117,26 +117,27 @@ _MEMO_SIZE = 4096  # entries of each memo table below, cleared when full
 
 
 def _series_of(rates: Rates) -> list[tuple[str, list[Poly]]]:
-    """Every moving fluent's Lie series under ``rates``, computed once per set of rates
-    (a simulation meets the same few sets of active processes at every step)."""
+    """Every moving fluent's Taylor coefficients under ``rates`` (the Lie series, its
+    k-th term over k!), computed once per set of rates (a simulation meets the same few
+    sets of active processes at every step)."""
     key = tuple(sorted(rates.items()))
     found = _SERIES.get(key)
     if found is None:
         if len(_SERIES) >= _MEMO_SIZE:
             _SERIES.clear()
-        found = _SERIES[key] = [(f, lie_series(f, rates)) for f, _ in key]
+        found = _SERIES[key] = [
+            (f, [t.divide_by_constant(Fraction(factorial(k))) for k, t in enumerate(series)])
+            for f, series in ((f, lie_series(f, rates)) for f, _ in key)
+        ]
     return found
 
 
 def trajectories(rates: Rates, values: Mapping[str, Num]) -> dict[str, UPoly]:
     """Each moving fluent's value as a polynomial in the elapsed time ``tau``."""
     out: dict[str, UPoly] = {}
+    lookup = _lookup(values)
     for fluent, series in _series_of(rates):
-        coeffs = [
-            normalize(term.evaluate(_lookup(values)) / factorial(k))
-            for k, term in enumerate(series)
-        ]
-        out[fluent] = UPoly(coeffs)
+        out[fluent] = UPoly([normalize(term.evaluate(lookup)) for term in series])
     return out
 
 
@@ -149,33 +150,10 @@ def _lookup(values: Mapping[str, Num]) -> Any:
     return get
 
 
-_LINEAR: dict[Poly, tuple[Fraction, tuple[tuple[str, Fraction], ...]] | None] = {}
-
-
-def _linear(poly: Poly) -> tuple[Fraction, tuple[tuple[str, Fraction], ...]] | None:
-    """``(b, ((x, a), ...))`` when ``poly`` is ``b + sum a * x``, else None (memoised:
-    the simulator follows the same thresholds along every interval)."""
-    if poly in _LINEAR:
-        return _LINEAR[poly]
-    if len(_LINEAR) >= _MEMO_SIZE:
-        _LINEAR.clear()
-    const, pairs = Fraction(0), []
-    for mono, c in poly.terms.items():
-        if not mono:
-            const = c
-        elif len(mono) == 1 and mono[0][1] == 1 and type(mono[0][0]) is str:  # not 1/d
-            pairs.append((mono[0][0], c))
-        else:
-            _LINEAR[poly] = None
-            return None
-    found = _LINEAR[poly] = (const, tuple(pairs))
-    return found
-
-
 def along(poly: Poly, traj: Mapping[str, UPoly], values: Mapping[str, Num]) -> UPoly:
     """``poly`` evaluated along the trajectories, as a polynomial in ``tau``."""
     fixed = _lookup(values)
-    linear = _linear(poly)
+    linear = poly.linear_form()
     if linear is not None:  # the common case, a threshold: coefficient by coefficient
         const, pairs = linear
         coeffs: list[Any] = [const]

@@ -49,6 +49,26 @@ def gate(cond: ir.Condition) -> tuple[frozenset[str], frozenset[str]]:
     return frozenset(pos), frozenset(neg)
 
 
+@by_identity()  # asked of every open operator at every step of a simulation
+def residual(cond: ir.Condition) -> ir.Condition | None:
+    """What is left to read of ``cond`` once its gate is open: its top-level conjuncts
+    but the gate's literals, in order; None if nothing is (most processes of a ground
+    AMAO task need one flag and nothing else)."""
+    rest = tuple(c for c in conjuncts(cond) if not is_literal(c))
+    if not rest:
+        return None
+    if len(rest) == 1:
+        return rest[0]
+    return cond if len(rest) == len(conjuncts(cond)) else ir.And(rest)
+
+
+def is_literal(cond: ir.Condition) -> bool:
+    """An atom or a negated atom."""
+    return isinstance(cond, ir.Atom) or (
+        isinstance(cond, ir.Not) and isinstance(cond.item, ir.Atom)
+    )
+
+
 @by_identity(64)
 def gates_of(ops: Sequence[Any]) -> Gates:
     """The gates of ``ops`` (each with a ``precondition``), built once per sequence."""

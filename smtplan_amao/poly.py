@@ -51,10 +51,25 @@ def _invert(value: Any) -> Any:
     return 1 / value
 
 
+LinearForm = tuple[Fraction, tuple[tuple[str, Fraction], ...]]
+
+
+def _linear_form(terms: Mapping[Monomial, Fraction]) -> LinearForm | None:
+    const, pairs = Fraction(0), []
+    for mono, c in terms.items():
+        if not mono:
+            const = c
+        elif len(mono) == 1 and mono[0][1] == 1 and type(mono[0][0]) is str:  # not 1/d
+            pairs.append((mono[0][0], c))
+        else:
+            return None
+    return const, tuple(pairs)
+
+
 class Poly:
     """A polynomial ``sum(coefficient * monomial)`` kept in canonical form."""
 
-    __slots__ = ("terms", "_key", "_hash", "_variables")
+    __slots__ = ("terms", "_key", "_hash", "_variables", "_linear")
 
     def __init__(self, terms: Mapping[Monomial, Fraction] | None = None) -> None:
         clean = {m: Fraction(c) for m, c in (terms or {}).items() if c != 0}
@@ -64,6 +79,7 @@ class Poly:
         self._key = tuple((m, c.numerator, c.denominator) for m, c in self.terms.items())
         self._hash = hash(self._key)
         self._variables: frozenset[str] | None = None
+        self._linear: LinearForm | None | bool = False  # (not computed yet)
 
     # -- construction -------------------------------------------------------
     @staticmethod
@@ -163,11 +179,25 @@ class Poly:
         """Coefficients of the degree-1 monomials (only meaningful when linear)."""
         return {m[0][0]: c for m, c in self.terms.items() if len(m) == 1 and m[0][1] == 1}
 
+    def linear_form(self) -> LinearForm | None:
+        """``(b, ((x, a), ...))`` when the polynomial is ``b + sum a * x`` over fluents
+        (no reciprocal), else None; computed once (thresholds are read at every step)."""
+        if self._linear is False:
+            self._linear = _linear_form(self.terms)
+        return self._linear  # type: ignore[return-value]
+
     # -- evaluation ---------------------------------------------------------
     def evaluate(self, values: Mapping[str, Any] | Callable[[str], Any]) -> Any:
         """Value under an assignment; works for Fraction and any numeric ring."""
         lookup = values if callable(values) else values.__getitem__
-        total: Any = Fraction(0)
+        form = self.linear_form()
+        if form is not None:  # the common case: no powers, and a unit factor not applied
+            const, pairs = form
+            total: Any = const
+            for var, a in pairs:
+                total = total + lookup(var) if a == 1 else total + a * lookup(var)
+            return total
+        total = Fraction(0)
         for m, c in self.terms.items():
             term: Any = c
             for var, exp in m:

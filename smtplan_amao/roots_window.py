@@ -35,6 +35,13 @@ def roots_in(coeffs: Coeffs, low: Num, high: Num | None) -> list[Num]:
     """Distinct real roots ``r`` with ``low < r <= high`` (``high=None``: unbounded)."""
     c = strip(coeffs)
     low, high = normalize(low), None if high is None else normalize(high)
+    if len(c) <= 1:
+        return []  # a constant (or identically zero) polynomial has no isolated root
+    if len(c) == 2 and type(c[0]) is Fraction and type(c[1]) is Fraction:
+        root = -c[0] / c[1]  # linear motion (NoG, MCU): the commonest case by far
+        return (
+            [root] if compare(root, low) > 0 and (high is None or compare(root, high) <= 0) else []
+        )
     bounds = [low] if high is None else [low, high]
     rational = all(isinstance(x, Fraction) for x in c)
     if len(c) == 3 and rational and all(isinstance(x, Fraction) for x in bounds):

@@ -17,7 +17,7 @@ from typing import Any
 from . import ir
 from .evaluate import ExactSigns, State, compares_in, exact_signs, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, check_reads, trajectories
-from .gates import gate, open_ops
+from .gates import gate, is_literal, open_ops, residual
 from .identity import by_identity
 from .poly import Poly
 from .roots import Num, compare, exact_sign, normalize
@@ -32,6 +32,9 @@ class Dynamics:
 
     active: tuple[str, ...]
     rates: Rates
+
+
+Signs = tuple[ExactSigns, Callable[[ir.Compare], int] | None]  # exact, right limit
 
 
 def right_signs(
@@ -84,45 +87,62 @@ def enabled_events(
     events: Sequence[ir.GroundEvent],
     state: State,
     dyn: Dynamics,
-    signs: tuple[ExactSigns, Callable[[ir.Compare], int] | None] | None = None,
+    signs: Signs | None = None,
+    gated: bool = False,
 ) -> list[ir.GroundEvent]:
     """The events enabled at ``state`` (one shared trajectory for all of them); ``signs``:
-    the exact and right-limit signs there, if the caller has them already."""
+    the exact and right-limit signs there, if the caller has them already; ``gated``:
+    every event's gate is open (:func:`gates.open_ops`), so only its residual is read."""
     exact, sign_of = signs or _signs(state, dyn)
     found = []
     for e in events:
-        now, at_zero = exact.holds(e.precondition)
+        cond = residual(e.precondition) if gated else e.precondition
+        if cond is None:
+            found.append(e)
+            continue
+        now, at_zero = exact.holds(cond)
         # only a reading that met a comparison at zero can differ just after now
-        if now or (at_zero and sign_of is not None and holds_with(e.precondition, state, sign_of)):
+        if now or (at_zero and sign_of is not None and holds_with(cond, state, sign_of)):
             found.append(e)
     return found
 
 
-def _signs(state: State, dyn: Dynamics) -> tuple[ExactSigns, Callable[[ir.Compare], int] | None]:
+def _signs(state: State, dyn: Dynamics) -> Signs:
     exact = exact_signs(state)
     return exact, right_signs(state, dyn.rates, exact) if dyn.rates else None
 
 
 def settle(task: ir.Task, state: State) -> Dynamics | None:
     """The fixpoint of process activity at ``state``; None if it does not settle."""
+    found = settle_with_signs(task, state)
+    return None if found is None else found[0]
+
+
+def settle_with_signs(task: ir.Task, state: State) -> tuple[Dynamics, Signs] | None:
+    """:func:`settle`, with the signs at ``state`` under the settled motion (the events'
+    reading there needs the same ones: see :func:`enabled_events`)."""
     exact = exact_signs(state)
     gated = open_ops(task.processes, state.true)  # the others are off whatever the motion
-    readings = [(p, *exact.holds(p.precondition)) for p in gated]
-    active = tuple(p.name for p, now, _ in readings if now)
+    rests = [residual(p.precondition) for p in gated]  # (their gates hold: not read again)
+    readings = [
+        (p, rest, *((True, False) if rest is None else exact.holds(rest)))
+        for p, rest in zip(gated, rests, strict=True)
+    ]
+    active = tuple(p.name for p, _, now, _ in readings if now)
     # a process whose reading met no comparison at zero has that truth under any motion
-    doubtful = any(at_zero for _, _, at_zero in readings)
+    doubtful = any(at_zero for _, _, _, at_zero in readings)
     for _ in range(MAX_SETTLE):
         rates = rates_of(task, active)
         sign_of = right_signs(state, rates, exact)
         if not doubtful:
-            return Dynamics(active, rates)
+            return Dynamics(active, rates), (exact, sign_of if rates else None)
         now = tuple(
             p.name
-            for p, truth, at_zero in readings
-            if (holds_with(p.precondition, state, sign_of) if at_zero else truth)
+            for p, rest, truth, at_zero in readings
+            if (holds_with(rest, state, sign_of) if at_zero else truth)
         )
         if now == active:
-            return Dynamics(active, rates)
+            return Dynamics(active, rates), (exact, sign_of if rates else None)
         active = now
     return None
 
@@ -205,7 +225,7 @@ def _boolean_part(cond: ir.Condition) -> Callable[[frozenset[str]], bool | None]
         inner = _boolean_part(cond.item)
         return lambda true: None if (x := inner(true)) is None else not x
     if isinstance(cond, ir.And) and all(
-        _literal(c) or isinstance(c, ir.Compare) for c in cond.items
+        is_literal(c) or isinstance(c, ir.Compare) for c in cond.items
     ):
         # the common precondition, a conjunction of flags and comparisons: two set tests
         need, shut = gate(cond)
@@ -225,12 +245,6 @@ def _boolean_part(cond: ir.Condition) -> Callable[[frozenset[str]], bool | None]
 
         return junction
     raise TypeError(f"not a condition: {cond!r}")
-
-
-def _literal(cond: ir.Condition) -> bool:
-    return isinstance(cond, ir.Atom) or (
-        isinstance(cond, ir.Not) and isinstance(cond.item, ir.Atom)
-    )
 
 
 def _candidates(
@@ -270,13 +284,14 @@ def _sort_distinct(found: list[tuple[Num, Poly]]) -> list[tuple[Num, set[Poly]]]
 def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
     events = [e for e in open_ops(task.events, state.true) if maybe(e.precondition, state) is None]
     signs = _signs(state, dyn)  # one trajectory and one memo for events and processes
-    if enabled_events(events, state, dyn, signs):
+    if enabled_events(events, state, dyn, signs, gated=True):
         return True
     sign_of = signs[1] or right_signs(state, dyn.rates, signs[0])  # (rates: always, here)
     active = set(dyn.active)
     gated = open_ops(task.processes, state.true)
-    procs = [p for p in gated if maybe(p.precondition, state) is None]
-    return any((p.name in active) != holds_with(p.precondition, state, sign_of) for p in procs)
+    # (an undecided Boolean part leaves a residual to read)
+    procs = [(p, residual(p.precondition)) for p in gated if maybe(p.precondition, state) is None]
+    return any((p.name in active) != holds_with(rest, state, sign_of) for p, rest in procs)
 
 
 def state_at(task: ir.Task, happenings: Sequence[Any], time: Num) -> State:

@@ -64,6 +64,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from fractions import Fraction
+from typing import NoReturn
 
 from . import ir, simstep
 from .errors import UnsupportedFeature
@@ -82,7 +83,7 @@ from .gates import open_ops
 from .plan import Plan, PlanStep
 from .plan_durative import durative_names, unfold
 from .roots import Num, compare, normalize
-from .simstep import Dynamics, enabled_events, settle
+from .simstep import Dynamics, enabled_events, settle_with_signs
 from .trace import Checkpoint, Failure, Happening, ValidationReport
 
 __all__ = [
@@ -149,7 +150,8 @@ class _Run:
         (after its last action: the motion that follows the instant decides them)."""
         previous: set[str] = set()
         for _ in range(self.max_cascade):
-            self.dyn = settle(self.task, self.state) or self._chatter()
+            settled = settle_with_signs(self.task, self.state) or self._chatter()
+            self.dyn, signs = settled
             # (discrete effects first: few processes have any, and ``active`` is a tuple)
             procs = [p for p in self.task.processes if p.effects and p.name in self.dyn.active]
             after = self._apply([e for p in procs for e in p.effects])
@@ -158,7 +160,7 @@ class _Run:
                 continue
             gated = open_ops(self.task.events, self.state.true)
             events = [e for e in gated if final or not e.invariant]
-            fired = enabled_events(events, self.state, self.dyn)
+            fired = enabled_events(events, self.state, self.dyn, signs, gated=True)
             if not fired:
                 return
             again = [e.name for e in fired if e.name in previous]
@@ -170,7 +172,7 @@ class _Run:
             previous = {e.name for e in fired}
         raise self.fail("livelock", f"event cascade deeper than {self.max_cascade} levels")
 
-    def _chatter(self) -> Dynamics:
+    def _chatter(self) -> NoReturn:
         raise self.fail("zeno", "process activity does not settle (chattering)")
 
     def _apply(self, effects: list[ir.Effect]) -> State:

@@ -66,8 +66,17 @@ def test_a_linear_threshold_along_the_motion_is_the_general_evaluation() -> None
     import random
     from fractions import Fraction as F
 
-    from smtplan_amao.flows import UPoly, _linear, along
+    from smtplan_amao.flows import UPoly, along
     from smtplan_amao.poly import Poly
+
+    def monomial_by_monomial(poly: Poly, lookup) -> UPoly:  # the definition, no fast path
+        total = UPoly([F(0)])
+        for mono, c in poly.terms.items():
+            term = UPoly([c])
+            for var, exp in mono:
+                term = term * UPoly.lift(lookup(var)) ** exp
+            total = total + term
+        return total
 
     rng = random.Random(5)
     traj = {"x": UPoly([F(3), F(-1, 2)]), "y": UPoly([F(1), F(2), F(1, 3)])}
@@ -77,7 +86,7 @@ def test_a_linear_threshold_along_the_motion_is_the_general_evaluation() -> None
         poly = Poly.const(F(rng.randint(-9, 9), rng.randint(1, 4)))
         for name in names:
             poly = poly + Poly.var(name) * F(rng.randint(-5, 5), rng.randint(1, 3))
-        assert _linear(poly) is not None or not poly.terms
-        general = UPoly.lift(poly.evaluate(lambda n: traj[n] if n in traj else values[n]))
+        assert poly.linear_form() is not None
+        general = monomial_by_monomial(poly, lambda n: traj[n] if n in traj else values[n])
         assert along(poly, traj, values).coeffs == general.coeffs
-    assert _linear(Poly.var("x") * Poly.var("y")) is None
+    assert (Poly.var("x") * Poly.var("y")).linear_form() is None

@@ -12,7 +12,7 @@ import pytest
 
 from smtplan_amao import ir
 from smtplan_amao.evaluate import State, exact_signs, holds, holds_with
-from smtplan_amao.gates import gate, gates_of, open_ops
+from smtplan_amao.gates import gate, gates_of, open_ops, residual
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.poly import Poly
 from smtplan_amao.simstep import MAX_SETTLE, enabled_events, rates_of, right_signs, settle
@@ -113,3 +113,24 @@ def test_exact_signs_note_a_reading_at_zero() -> None:
     assert signs.holds(away) == (True, False)
     assert signs.holds(at_zero) == (True, True)
     assert signs.holds(ir.And((B, ir.Compare(">=", X)))) == (False, False)  # never read
+
+
+def test_the_residual_of_an_open_gate_is_read_as_the_whole_condition() -> None:
+    rng = random.Random(3)
+    atoms = [ir.Atom(f"(p{k})") for k in range(4)]
+    leaves = [*atoms, *(ir.Not(a) for a in atoms)]
+    leaves += [ir.Compare(op, Poly.var("(x)") - k) for op in ("<", ">=", "=") for k in (0, 1)]
+    leaves += [ir.Or((atoms[0], ir.Compare(">", Poly.var("(x)"))))]
+    opened = 0
+    for _ in range(300):
+        cond = ir.And(tuple(rng.sample(leaves, rng.randint(1, 5))))
+        true = frozenset(a.name for a in atoms if rng.random() < 0.5)
+        state = State(true, {"(x)": Fraction(rng.randint(-1, 2))})
+        need, shut = gate(cond)
+        if not (need <= true and shut.isdisjoint(true)):
+            continue  # a closed gate: the operator is never read
+        opened += 1
+        rest = residual(cond)
+        assert (True if rest is None else holds(rest, state)) is holds(cond, state)
+    assert opened > 50
+    assert residual(ir.And((atoms[0], ir.Not(atoms[1])))) is None

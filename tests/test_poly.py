@@ -67,3 +67,20 @@ def test_a_quotient_agrees_with_fraction_division(a, b, c, y, x) -> None:
     assert quotient.substitute({"(x)": Poly.const(x)}).evaluate({"(y)": y}) == quotient.evaluate(
         values
     )
+
+
+@settings(max_examples=80, deadline=None)
+@given(k=_VALUES, a=_VALUES, b=st.sampled_from([Fraction(1), Fraction(-1), Fraction(2, 3)]))
+def test_a_linear_polynomial_is_evaluated_as_its_terms_say(k, a, b) -> None:
+    import sympy
+
+    from smtplan_amao.evaluate import State, value
+
+    poly = X * a + Y * b + k  # a unit coefficient is not applied by the fast path
+    assert poly.linear_form() is not None and (X * Y).linear_form() is None
+    x, y = Fraction(3, 2), Fraction(-5, 7)
+    assert poly.evaluate({"(x)": x, "(y)": y}) == a * x + b * y + k
+    assert value(poly, State(frozenset(), {"(x)": x, "(y)": y})) == a * x + b * y + k
+    root = sympy.sqrt(2)  # an irrational value of a fluent: exact in sympy
+    got = value(poly, State(frozenset(), {"(x)": root, "(y)": y}))
+    assert sympy.simplify(got - (sympy.Rational(a) * root + b * y + k)) == 0

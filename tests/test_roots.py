@@ -150,6 +150,17 @@ def test_roots_in_rational_quadratic_as_defined(c0, c1, c2, low, high):
     assert all(compare(a, b) == 0 for a, b in zip(got, want, strict=True))
 
 
+@settings(max_examples=150, deadline=None)
+@given(_RATIONAL, _RATIONAL, _RATIONAL, st.none() | _RATIONAL, st.booleans())
+def test_roots_in_linear_and_constant_as_defined(c0, c1, low, high, padded):
+    """The linear path (a root and two comparisons), with a zero leading term or none."""
+    coeffs = [c0, c1, F(0)] if padded else [c0, c1]
+    assert roots_in(coeffs, low, high) == _filtered(coeffs, low, high)
+    if c1:
+        assert roots_in(coeffs, -c0 / c1 - 1, -c0 / c1) == [-c0 / c1]  # the window's closed end
+        assert roots_in(coeffs, -c0 / c1, None) == []  # its open end
+
+
 @settings(max_examples=60, deadline=None)
 @given(_RATIONAL, _RATIONAL, _RATIONAL, _RATIONAL.filter(bool), _RATIONAL, st.none() | _RATIONAL)
 def test_roots_in_irrational_quadratic_as_defined(a, b, c1, c2, low, high):
