@@ -81,8 +81,10 @@ def _tidy_if_long(
 
 def _short(time: Fraction) -> bool:
     """A time worth keeping as it is: a decimal of at most 9 places, or a fraction with a
-    small denominator (10/3); nonlinear models give dyadic ones such as ``k / 2^38``."""
-    return 10**9 % time.denominator == 0 or time.denominator <= 10**4
+    small denominator (10/3); nonlinear models give dyadic ones such as ``k / 2^38`` (or
+    ``k / 8192``: a power of two that is not a decimal's is never kept)."""
+    den = time.denominator
+    return 10**9 % den == 0 or (den <= 10**4 and den & (den - 1) != 0)
 
 
 def describe(metric: ir.Metric, report: ValidationReport) -> str:
