@@ -149,7 +149,9 @@ class Z3Backend:
 
     def ite(self, cond: Term, then: Term, other: Term) -> Term:
         ast = z3.Z3_mk_ite(self.ctx.ref(), self._ast(cond), self._ast(then), self._ast(other))
-        return z3.z3._to_expr_ref(ast, self.ctx)
+        # the sort is the branches' (Boolean or real here): no asking z3 for it
+        boolean = isinstance(then, (z3.BoolRef, bool))
+        return self._bool(ast) if boolean else z3.ArithRef(ast, self.ctx)
 
     def and_(self, items: Sequence[Term]) -> Term:
         if not items:

@@ -24,6 +24,7 @@ from typing import Any
 from . import ir
 from .backend_registry import Backend
 from .encode_flows import ACT, TAU, lie_derivative
+from .identity import by_identity
 from .poly import Poly, Reciprocal
 
 Term = Any
@@ -87,14 +88,13 @@ def poly_groups(
 ) -> list[tuple[tuple[str, ...], Term]]:
     """The monomials of ``poly`` grouped by their activity symbols: (guard, guarded sum)."""
     groups: dict[tuple[str, ...], list[Term]] = {}
-    for mono, coeff in poly.terms.items():
-        guard = tuple(v for v, _ in mono if v.startswith(ACT))
+    for guard, coeff, rest in _shape(poly):
         factors = [] if coeff == 1 else [b.num(coeff)]
-        for var, exp in mono:
+        for var, exp in rest:
             if isinstance(var, Reciprocal):  # 1/d: SMT division (nonlinear unless d is fixed)
                 inverse = b.div(b.num(1), poly_term(b, var.den, lookup, acts))
                 factors.extend([inverse] * exp)
-            elif not var.startswith(ACT):
+            else:
                 factors.extend([lookup(var)] * exp)
         groups.setdefault(guard, []).append(b.mul(factors) if factors else b.num(1))
     parts = []
@@ -107,6 +107,19 @@ def poly_groups(
             )
         )
     return parts
+
+
+@by_identity()  # (the rate sums of a motion are read at every state of every bound)
+def _shape(poly: Poly) -> tuple[tuple[tuple[str, ...], Fraction, tuple[tuple[str, int], ...]], ...]:
+    """Each monomial as (its activity symbols, its coefficient, its other factors)."""
+    return tuple(
+        (
+            tuple(v for v, _ in mono if v.startswith(ACT)),
+            coeff,
+            tuple((v, e) for v, e in mono if not v.startswith(ACT)),
+        )
+        for mono, coeff in poly.terms.items()
+    )
 
 
 class Conditions:

@@ -1,8 +1,10 @@
-"""The z3 back end keeps its contexts from the cycle collector (``new_context``)."""
+"""The z3 back end: its contexts kept from the cycle collector (``new_context``), its terms."""
 
 from __future__ import annotations
 
 import gc
+
+import z3
 
 from smtplan_amao import backend_z3
 from smtplan_amao.backend_z3 import Z3Backend
@@ -56,3 +58,14 @@ def test_a_check_that_misses_z3s_own_timeout_is_interrupted() -> None:
     assert b.check([], 0.2) == "unknown" and "interrupt" in b.reason
     b.constrain(b.false)
     assert b.check([], None) == "unsat"  # the interrupt is spent: later checks run
+
+
+def test_an_if_then_else_has_its_branches_sort() -> None:
+    b = Z3Backend()
+    x, flag = b.real("x"), b.boolean("p")
+    number = b.ite(flag, b.add([x, b.num(1)]), b.num(0))
+    truth = b.ite(flag, True, b.cmp(">", x, b.num(2)))
+    assert isinstance(number, z3.ArithRef) and not isinstance(number, z3.BoolRef)
+    assert isinstance(truth, z3.BoolRef)
+    b.constrain(b.and_([truth, b.cmp("=", number, b.num(3))]))
+    assert b.check([], 10) == "sat" and b.value(x) == 2 and b.value(flag) is True
