@@ -65,6 +65,7 @@ class Z3Backend:
         self.assertions: list[Term] = []
         self.names: set[str] = set()  # every variable made: the formula's (size())
         self.reason = ""  # why the last check was unknown
+        self._real_sort, self._bool_sort = z3.RealSort(self.ctx), z3.BoolSort(self.ctx)
         self.true = z3.BoolVal(True, self.ctx)
         self.false = z3.BoolVal(False, self.ctx)
         self._nums: dict[Fraction, Term] = {}  # the encoding reads a few constants often
@@ -93,11 +94,17 @@ class Z3Backend:
     # -- terms ----------------------------------------------------------------
     def real(self, name: str) -> Term:
         self.names.add(name)
-        return z3.Real(name, self.ctx)
+        return z3.ArithRef(self._const(name, self._real_sort), self.ctx)
 
     def boolean(self, name: str) -> Term:
         self.names.add(name)
-        return z3.Bool(name, self.ctx)
+        return z3.BoolRef(self._const(name, self._bool_sort), self.ctx)
+
+    def _const(self, name: str, sort: z3.SortRef) -> Any:
+        # as z3.Real and z3.Bool make it (the same term), less the checks and the sort
+        # made again each time (thousands of activity and firing variables per bound)
+        ref = self.ctx.ref()
+        return z3.Z3_mk_const(ref, z3.Z3_mk_string_symbol(ref, name), sort.ast)
 
     def integer_as_real(self, name: str) -> Term:
         """A real term constrained to integer values (only the decoder's last resort)."""
@@ -122,10 +129,8 @@ class Z3Backend:
         return self.num(term).as_ast()
 
     def _array(self, items: Sequence[Term]) -> tuple[int, Any]:
-        arr = (z3.Ast * len(items))()
-        for i, term in enumerate(items):
-            arr[i] = self._ast(term)
-        return len(items), arr
+        asts = [t.as_ast() if isinstance(t, z3.ExprRef) else self._ast(t) for t in items]
+        return len(asts), (z3.Ast * len(asts))(*asts)
 
     def _bool(self, ast: Any) -> Term:
         return z3.BoolRef(ast, self.ctx)
