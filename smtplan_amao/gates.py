@@ -27,15 +27,25 @@ class Gates:
     needs: tuple[tuple[frozenset[str], frozenset[str]], ...]  # (true, false) per operator
     by_atom: dict[str, tuple[int, ...]]  # a watched atom -> the operators watching it
     ungated: tuple[int, ...]  # operators that need no atom true
+    rests: tuple[ir.Condition | None, ...]  # what is left to read of each (``residual``)
 
     def open(self, true: frozenset[str]) -> list[Any]:
         """The operators whose gate is open in a state with atoms ``true``, in order."""
+        ops = self.ops
+        return [ops[i] for i in self._open(true)]
+
+    def open_rests(self, true: frozenset[str]) -> list[tuple[Any, ir.Condition | None]]:
+        """:meth:`open`, each operator with the residual of its precondition."""
+        ops, rests = self.ops, self.rests
+        return [(ops[i], rests[i]) for i in self._open(true)]
+
+    def _open(self, true: frozenset[str]) -> list[int]:
         found = list(self.ungated)
         for atom in true:
             found.extend(self.by_atom.get(atom, ()))
         found.sort()
         needs = self.needs
-        return [self.ops[i] for i in found if needs[i][0] <= true and not needs[i][1] & true]
+        return [i for i in found if needs[i][0] <= true and not needs[i][1] & true]
 
 
 def gate(cond: ir.Condition) -> tuple[frozenset[str], frozenset[str]]:
@@ -85,9 +95,15 @@ def gates_of(ops: Sequence[Any]) -> Gates:
             continue  # the rarest atom: the fewest operators looked at for it
         rarest = min(pos, key=lambda a: (counts[a], a))
         watch.setdefault(rarest, []).append(i)
-    return Gates(ops, needs, {a: tuple(v) for a, v in watch.items()}, tuple(ungated))
+    rests = tuple(residual(op.precondition) for op in ops)
+    return Gates(ops, needs, {a: tuple(v) for a, v in watch.items()}, tuple(ungated), rests)
 
 
 def open_ops(ops: Sequence[Any], true: frozenset[str]) -> list[Any]:
     """``ops`` whose precondition's Boolean gate is open at atoms ``true``, in order."""
     return gates_of(ops).open(true)
+
+
+def open_rests(ops: Sequence[Any], true: frozenset[str]) -> list[tuple[Any, ir.Condition | None]]:
+    """:func:`open_ops`, each with what is left to read of its precondition."""
+    return gates_of(ops).open_rests(true)

@@ -17,7 +17,7 @@ from typing import Any
 from . import ir
 from .evaluate import ExactSigns, State, compares_in, exact_signs, holds_with
 from .flows import Rates, UPoly, active_rates, advance, along, check_reads, trajectories
-from .gates import gate, is_literal, open_ops, residual
+from .gates import gate, is_literal, open_ops, open_rests
 from .identity import by_identity
 from .poly import Poly
 from .roots import Num, compare, exact_sign, normalize
@@ -88,15 +88,16 @@ def enabled_events(
     state: State,
     dyn: Dynamics,
     signs: Signs | None = None,
-    gated: bool = False,
+    rests: Sequence[ir.Condition | None] | None = None,
 ) -> list[ir.GroundEvent]:
     """The events enabled at ``state`` (one shared trajectory for all of them); ``signs``:
-    the exact and right-limit signs there, if the caller has them already; ``gated``:
-    every event's gate is open (:func:`gates.open_ops`), so only its residual is read."""
+    the exact and right-limit signs there, if the caller has them already; ``rests``:
+    the events' residuals when their gates are open (:func:`gates.open_rests`), read in
+    place of their preconditions."""
     exact, sign_of = signs or _signs(state, dyn)
     found = []
-    for e in events:
-        cond = residual(e.precondition) if gated else e.precondition
+    conds = [e.precondition for e in events] if rests is None else rests
+    for e, cond in zip(events, conds, strict=True):
         if cond is None:
             found.append(e)
             continue
@@ -122,11 +123,10 @@ def settle_with_signs(task: ir.Task, state: State) -> tuple[Dynamics, Signs] | N
     """:func:`settle`, with the signs at ``state`` under the settled motion (the events'
     reading there needs the same ones: see :func:`enabled_events`)."""
     exact = exact_signs(state)
-    gated = open_ops(task.processes, state.true)  # the others are off whatever the motion
-    rests = [residual(p.precondition) for p in gated]  # (their gates hold: not read again)
+    # the others are off whatever the motion; the open gates' atoms are not read again
+    gated = open_rests(task.processes, state.true)
     readings = [
-        (p, rest, *((True, False) if rest is None else exact.holds(rest)))
-        for p, rest in zip(gated, rests, strict=True)
+        (p, rest, *((True, False) if rest is None else exact.holds(rest))) for p, rest in gated
     ]
     active = tuple(p.name for p, _, now, _ in readings if now)
     # a process whose reading met no comparison at zero has that truth under any motion
@@ -282,15 +282,22 @@ def _sort_distinct(found: list[tuple[Num, Poly]]) -> list[tuple[Num, set[Poly]]]
 
 
 def _changes_at(task: ir.Task, state: State, dyn: Dynamics) -> bool:
-    events = [e for e in open_ops(task.events, state.true) if maybe(e.precondition, state) is None]
+    # (an undecided Boolean part leaves a residual to read)
+    events = [
+        (e, rest)
+        for e, rest in open_rests(task.events, state.true)
+        if maybe(e.precondition, state) is None
+    ]
     signs = _signs(state, dyn)  # one trajectory and one memo for events and processes
-    if enabled_events(events, state, dyn, signs, gated=True):
+    if enabled_events([e for e, _ in events], state, dyn, signs, [r for _, r in events]):
         return True
     sign_of = signs[1] or right_signs(state, dyn.rates, signs[0])  # (rates: always, here)
     active = set(dyn.active)
-    gated = open_ops(task.processes, state.true)
-    # (an undecided Boolean part leaves a residual to read)
-    procs = [(p, residual(p.precondition)) for p in gated if maybe(p.precondition, state) is None]
+    procs = [
+        (p, rest)
+        for p, rest in open_rests(task.processes, state.true)
+        if maybe(p.precondition, state) is None
+    ]
     return any((p.name in active) != holds_with(rest, state, sign_of) for p, rest in procs)
 
 

@@ -79,7 +79,7 @@ from .evaluate import (
     show_condition,
 )
 from .flows import advance, trajectories
-from .gates import open_ops
+from .gates import open_rests
 from .plan import Plan, PlanStep
 from .plan_durative import durative_names, unfold
 from .roots import Num, compare, normalize
@@ -158,9 +158,11 @@ class _Run:
             if after != self.state:
                 self.state = after
                 continue
-            gated = open_ops(self.task.events, self.state.true)
-            events = [e for e in gated if final or not e.invariant]
-            fired = enabled_events(events, self.state, self.dyn, signs, gated=True)
+            gated = open_rests(self.task.events, self.state.true)
+            events = [(e, rest) for e, rest in gated if final or not e.invariant]
+            fired = enabled_events(
+                [e for e, _ in events], self.state, self.dyn, signs, [r for _, r in events]
+            )
             if not fired:
                 return
             again = [e.name for e in fired if e.name in previous]

@@ -12,7 +12,7 @@ import pytest
 
 from smtplan_amao import ir
 from smtplan_amao.evaluate import State, exact_signs, holds, holds_with
-from smtplan_amao.gates import gate, gates_of, open_ops, residual
+from smtplan_amao.gates import gate, gates_of, open_ops, open_rests, residual
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.poly import Poly
 from smtplan_amao.simstep import MAX_SETTLE, enabled_events, rates_of, right_signs, settle
@@ -39,6 +39,12 @@ def test_open_operators_keep_their_order() -> None:
     names = [e.name for e in open_ops(tuple(ops), frozenset({"b"}))]
     assert names == ["e2", "e3", "e4"]
     assert [e.name for e in open_ops(tuple(ops), frozenset({"a", "b"}))] == ["e1", "e3", "e4"]
+    pairs = open_rests(tuple(ops), frozenset({"b"}))  # the same, each with its residual
+    assert [(e.name, rest) for e, rest in pairs] == [
+        ("e2", None),
+        ("e3", ops[2].precondition),
+        ("e4", None),
+    ]
 
 
 def _states(task: ir.Task, count: int, seed: int = 3) -> list[State]:
