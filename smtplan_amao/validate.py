@@ -150,8 +150,7 @@ class _Run:
         (after its last action: the motion that follows the instant decides them)."""
         previous: set[str] = set()
         for _ in range(self.max_cascade):
-            settled = settle_with_signs(self.task, self.state) or self._chatter()
-            self.dyn, signs = settled
+            self.dyn, signs = settle_with_signs(self.task, self.state) or self._chatter()
             # (discrete effects first: few processes have any, and ``active`` is a tuple)
             procs = [p for p in self.task.processes if p.effects and p.name in self.dyn.active]
             after = self._apply([e for p in procs for e in p.effects])
