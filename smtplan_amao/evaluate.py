@@ -68,22 +68,11 @@ def initial_state(task: ir.Task) -> State:
 
 def value(poly: Poly, state: State) -> Num:
     """Exact value of ``poly`` in ``state``; UndefinedFluent if a fluent has no value."""
-    form = poly.linear_form()
-    if form is not None:  # a threshold, mostly: read straight from the state
-        values, (total, pairs) = state.values, form
-        for name, a in pairs:
-            x = values.get(name)
-            if x is None:
-                raise UndefinedFluent(f"fluent {name} has no value", found=str(poly))
-            total = total + x if a == 1 else total + a * x
-        return total if type(total) is Fraction else normalize(total)
-
-    def lookup(name: str) -> Num:
-        if name not in state.values:
-            raise UndefinedFluent(f"fluent {name} has no value", found=str(poly))
-        return state.values[name]
-
-    return normalize(poly.evaluate(lookup))
+    try:  # (a linear polynomial, mostly a threshold, is read straight from the state)
+        return normalize(poly.evaluate(state.values))
+    except KeyError as missing:  # only the state is looked up
+        name = missing.args[0]
+        raise UndefinedFluent(f"fluent {name} has no value", found=str(poly)) from None
 
 
 _SIGN_TESTS: dict[str, Callable[[Any], bool]] = {

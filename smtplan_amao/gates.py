@@ -59,7 +59,7 @@ def gate(cond: ir.Condition) -> tuple[frozenset[str], frozenset[str]]:
     return frozenset(pos), frozenset(neg)
 
 
-@by_identity()  # asked of every open operator at every step of a simulation
+@by_identity()  # one object per precondition: its compiled test is shared by every search
 def residual(cond: ir.Condition) -> ir.Condition | None:
     """What is left to read of ``cond`` once its gate is open: its top-level conjuncts
     but the gate's literals, in order; None if nothing is (most processes of a ground
