@@ -98,8 +98,7 @@ def run_smtplan(spec: PlannerSpec, problem: Problem, limits: Limits, work: Path)
         problem.problem,
         "--encoding",
         spec.config,
-        "--backend",
-        spec.backend,
+        *(("--backend", spec.backend) if spec.backend else ()),
         "--format",
         "json",
         # the wall limit, not the CPU one: the CPU limit (setrlimit) binds, as for every

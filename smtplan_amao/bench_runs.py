@@ -41,7 +41,7 @@ class PlannerSpec:
     kind: str  # smtplan, enhsp, cmd
     config: str  # preset, ENHSP configuration or the command template
     jar: str = ""  # ENHSP only: a known name or a path
-    backend: str = "z3"  # ours only: --backend
+    backend: str = ""  # ours only: --backend ("": the preset's, else z3)
 
 
 @dataclass
@@ -92,7 +92,7 @@ def check_planner(spec: PlannerSpec) -> str | None:
         from .encoding_config import presets
 
         unknown = [name for name in spec.config.split(",") if name not in presets()]
-        if spec.backend not in BACKENDS:
+        if spec.backend and spec.backend not in BACKENDS:
             return f"unknown backend {spec.backend!r} (one of {', '.join(sorted(BACKENDS))})"
         return f"unknown encoding preset {unknown[0]!r}" if unknown else None
     return None

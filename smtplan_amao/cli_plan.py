@@ -161,7 +161,7 @@ def _message(out: Outcome, bound_max: int) -> str:
 
 def _inactive_warnings(task: ir.Task, configs: list[EncodingConfig]) -> list[Warning_]:
     """Name every process whose flow the encoding cannot integrate and keeps inactive."""
-    if all(c.non_polynomial == "refuse" for c in configs):
+    if all(c.for_task(task).non_polynomial == "refuse" for c in configs):
         return []
     return [
         Warning_(
@@ -191,7 +191,11 @@ def _list_encodings(ctx: click.Context, _param: click.Parameter, value: bool) ->
     show_default=True,
     help="Preset in encodings/; A,B: a portfolio, one process per preset, first plan wins.",
 )
-@click.option("--backend", type=click.Choice(sorted(BACKENDS)), default="z3", show_default=True)
+@click.option(
+    "--backend",
+    type=click.Choice(sorted(BACKENDS)),
+    help="The solver (default: the preset's, else z3).",
+)
 @click.option("--bound-min", type=click.IntRange(0), default=0, show_default=True)
 @click.option("--bound-max", type=click.IntRange(0), default=30, show_default=True)
 @click.option("--step", type=click.IntRange(1), default=1, show_default=True)

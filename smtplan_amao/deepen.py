@@ -15,8 +15,6 @@ from pathlib import Path
 
 from .encode_happening import HappeningEncoder
 
-NO_FLOW = ("none", "constant")  # motion linear in time: a linear formula
-
 
 @dataclass
 class BoundRecord:
@@ -151,7 +149,7 @@ def _restarting(enc: HappeningEncoder) -> bool:
     """Restarts pay on nonlinear formulas (motion not linear in time), whose solving
     times are heavy-tailed; on linear ones they cost more than they save."""
     mode = enc.config.restarts
-    return mode == "always" or (mode == "nonlinear" and enc.task.flow_kind() not in NO_FLOW)
+    return mode == "always" or (mode == "nonlinear" and not enc.task.motion_is_linear())
 
 
 def check_with_restarts(

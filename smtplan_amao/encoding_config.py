@@ -8,11 +8,12 @@ Every switch is documented in ``encodings/README.md``. A preset is chosen by nam
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+from . import ir
 from .errors import InputError
 
 ENCODINGS_DIR = Path(__file__).resolve().parent.parent / "encodings"
@@ -64,6 +65,8 @@ class EncodingConfig:
     wait_points: int = 64  # happening 0 may start at one of this many happenings of the empty plan
     wait_budget_s: float = 5.0  # ... simulated for at most this many seconds (slow exact roots)
     random_seed: int = 0  # z3's random seed (restarts count up from it); pysmt ignores it
+    backend: str = ""  # the preset's solver (z3, pysmt, yices) unless --backend names one
+    nonlinear: tuple[tuple[str, Any], ...] = ()  # switches replaced where motion is nonlinear
 
     @property
     def tactics(self) -> tuple[str, ...]:
@@ -73,6 +76,14 @@ class EncodingConfig:
         from .backend_z3 import PREPROCESS
 
         return PREPROCESS + (("elim-uncnstr",) if self.eliminate_unconstrained else ())
+
+    def for_task(self, task: ir.Task) -> EncodingConfig:
+        """The switches for ``task``: those of the ``nonlinear`` table in place of the
+        others when its motion is not linear in time (chained flows such as MCUA's, whose
+        formulas are nonlinear real arithmetic), the preset's as they are otherwise."""
+        if not self.nonlinear or task.motion_is_linear():
+            return self
+        return replace(self, nonlinear=(), **dict(self.nonlinear))
 
     @property
     def separation(self) -> Fraction:
@@ -142,6 +153,29 @@ class EncodingConfig:
             raise InputError(
                 "unknown zero_crossing style", expected="guarded or all", found=self.zero_crossing
             )
+        self._check_solver_switches()
+
+    def _check_solver_switches(self) -> None:
+        if self.backend:
+            from .backend_registry import BACKENDS
+
+            if self.backend not in BACKENDS:
+                raise InputError(
+                    "unknown backend", expected=" or ".join(BACKENDS), found=self.backend
+                )
+        fixed = {"name", "description", "nonlinear"}
+        unknown = sorted({k for k, _ in self.nonlinear} - (SWITCHES - fixed))
+        if unknown:
+            raise InputError(
+                "unknown switches in the nonlinear table",
+                expected="switches of encodings/README.md",
+                found=", ".join(unknown),
+            )
+        if self.nonlinear:  # its values checked as well
+            replace(self, nonlinear=(), **dict(self.nonlinear))
+
+
+SWITCHES = frozenset(f.name for f in fields(EncodingConfig))
 
 
 def load_preset(path: Path) -> EncodingConfig:
@@ -150,14 +184,20 @@ def load_preset(path: Path) -> EncodingConfig:
         data: dict[str, Any] = tomllib.loads(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as exc:
         raise InputError(f"cannot read encoding preset {path}: {exc}") from exc
-    known = {f.name for f in fields(EncodingConfig)}
-    unknown = sorted(set(data) - known)
+    unknown = sorted(set(data) - SWITCHES)
     if unknown:
         raise InputError(f"unknown keys in {path.name}", found=", ".join(unknown))
     data.setdefault("name", path.stem)
-    if isinstance(data.get("z3_options"), dict):  # frozen and hashable: (name, value) pairs
-        data["z3_options"] = tuple(sorted(data["z3_options"].items()))
+    for table in ("z3_options", "nonlinear"):  # frozen and hashable: (name, value) pairs
+        if isinstance(data.get(table), dict):
+            data[table] = _pairs(data[table])
     return EncodingConfig(**data)
+
+
+def _pairs(table: dict[str, Any]) -> tuple[tuple[str, Any], ...]:
+    """A TOML table as sorted (name, value) pairs, a table inside it (a ``nonlinear``
+    table's ``z3_options``) as pairs too."""
+    return tuple(sorted((k, _pairs(v) if isinstance(v, dict) else v) for k, v in table.items()))
 
 
 def presets(directory: Path = ENCODINGS_DIR) -> dict[str, EncodingConfig]:

@@ -181,6 +181,11 @@ class Task:
             cache = self.__dict__["_action_index"] = (exact, folded)
         return cache
 
+    def motion_is_linear(self) -> bool:
+        """Is every motion linear in time (constant rates, or none)? Then the encoding's
+        formulas are linear; chained flows (MCUA) make them nonlinear real arithmetic."""
+        return self.flow_kind() in ("none", "constant")
+
     def flow_kind(self) -> FlowKind:
         """How hard the continuous dynamics are.
 

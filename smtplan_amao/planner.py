@@ -52,7 +52,7 @@ __all__ = ["STATUS_CODES", "Outcome", "plan_task"]  # Outcome lives in .outcome
 def plan_task(
     task: ir.Task,
     config: EncodingConfig,
-    backend: str = "z3",
+    backend: str | None = None,
     bounds: range = range(0, 31),
     time_limit: float | None = None,
     emit_dir: Path | None = None,
@@ -65,8 +65,13 @@ def plan_task(
     """Deepen, decode and validate; see :func:`_plan_task`. The validator simulates the
     whole task, the cone of influence only what reaches the goal: when a part the cone
     dropped (a process that chatters or an event that livelocks off the goal's path)
-    made the validator reject every model, the search starts again with all of it."""
+    made the validator reject every model, the search starts again with all of it.
+    ``backend``: the solver by name; None: the preset's (``backend``), else z3; the
+    preset's ``nonlinear`` switches replace the others when ``task``'s motion is not
+    linear in time."""
     deadline = None if time_limit is None else time.time() + time_limit
+    config = config.for_task(task)
+    backend = backend or config.backend or "z3"
     share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
     search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage, accept)
     if config.goal_agenda and target_of(optimize, task) is None and emit_dir is None:

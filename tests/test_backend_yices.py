@@ -36,7 +36,8 @@ def test_a_product_of_unknowns_switches_to_qf_nra() -> None:
     b.constrain(b.cmp("=", b.mul([x, x]), b.num(2)))
     assert b.check([b.cmp(">", x, b.num(0))], None) == "sat"
     assert b.logic == "QF_NRA"
-    assert abs(float(b.value(x)) - 2**0.5) < 1e-6  # irrational: a float, not a Fraction
+    value = b.value(x)
+    assert isinstance(value, float) and abs(value - 2**0.5) < 1e-6  # irrational: a float
 
 
 def test_a_check_past_its_timeout_is_unknown_and_the_process_is_gone() -> None:
@@ -59,7 +60,8 @@ def test_a_check_past_its_timeout_is_unknown_and_the_process_is_gone() -> None:
 def test_yices_answers_are_read_exactly() -> None:
     assert answer_value("((x (/ 10 3)))") == Fraction(10, 3)
     assert answer_value("((x (- (/ 1 4))))") == Fraction(-1, 4)
-    assert answer_value("((x 2.5))") == Fraction(5, 2)
+    approximate = answer_value("((x -2.449490))")  # an irrational value, rounded by Yices
+    assert isinstance(approximate, float) and approximate == -2.44949
     assert answer_value("((p false))") is False
     assert answer_value("(((+ x 1) (/ 13 3)))") == Fraction(13, 3)
     with pytest.raises(ValueError):

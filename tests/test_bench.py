@@ -71,7 +71,7 @@ def cmd(suite: Path, script: str) -> str:
 def test_parse_planner_names() -> None:
     assert parse_planner("smtplan:no-cone").config == "no-cone"
     assert parse_planner("smtplan").config == "default"
-    assert parse_planner("smtplan").backend == "z3"
+    assert parse_planner("smtplan").backend == ""  # the preset's, else z3
     spec = parse_planner("smtplan@yices:no-cone")
     assert (spec.kind, spec.backend, spec.config) == ("smtplan", "yices", "no-cone")
     assert "unknown backend" in (check_planner(parse_planner("smtplan@cvc9:default")) or "")

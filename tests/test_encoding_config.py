@@ -28,3 +28,32 @@ def test_every_switch_has_a_row() -> None:
 def test_every_preset_file_has_a_row() -> None:
     files = {p.name for p in ENCODINGS.glob("*.toml")}
     assert files - _table_names() == set()
+
+
+def test_a_nonlinear_table_is_read_and_checked(tmp_path: Path) -> None:
+    import pytest
+
+    from smtplan_amao.encoding_config import load_preset
+    from smtplan_amao.errors import InputError
+
+    path = tmp_path / "mixed.toml"
+    path.write_text(
+        'random_seed = 7\n[nonlinear]\nbackend = "yices"\nrandom_seed = 0\n'
+        "[nonlinear.z3_options]\nrandom_seed = 3\n"
+    )
+    config = load_preset(path)
+    assert config.random_seed == 7 and config.backend == ""
+    assert dict(config.nonlinear) == {
+        "backend": "yices",
+        "random_seed": 0,
+        "z3_options": (("random_seed", 3),),
+    }
+    for text, word in [
+        ('[nonlinear]\nbakend = "yices"\n', "bakend"),
+        ('[nonlinear]\nname = "other"\n', "name"),
+        ("[nonlinear]\ncascade_depth = 0\n", "cascade_depth"),
+        ('backend = "cvc9"\n', "cvc9"),
+    ]:
+        path.write_text(text)
+        with pytest.raises(InputError, match=word):
+            load_preset(path)
