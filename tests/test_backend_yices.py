@@ -42,18 +42,11 @@ def test_a_product_of_unknowns_switches_to_qf_nra() -> None:
 
 def test_a_check_past_its_timeout_is_unknown_and_the_process_is_gone() -> None:
     b = YicesBackend()
-    pigeons, holes = 12, 11  # the pigeonhole principle: exponential for CDCL solvers
-    at = [[b.boolean(f"p{i}h{j}") for j in range(holes)] for i in range(pigeons)]
-    for row in at:
-        b.constrain(b.or_(row))
-    for j in range(holes):
-        for i in range(pigeons):
-            for k in range(i):
-                b.constrain(b.not_(b.and_([at[i][j], at[k][j]])))
+    _pigeons(b, 12, 11)
     assert b.check([], 0.2) == "unknown"
     assert b.reason == "timeout" and b.proc is None
     b.reset()
-    b.constrain(at[0][0])
+    b.constrain(b.boolean("p0h0"))
     assert b.check([], None) == "sat"
 
 
@@ -104,3 +97,56 @@ def test_a_solver_that_dies_by_itself_is_reported_with_its_words(tmp_path) -> No
     b.constrain(b.cmp(">", b.real("x"), b.num(0)))
     assert b.check([], 10.0) == "unknown"
     assert "memory" in b.reason and "16" in b.reason
+
+
+def _pigeons(b: YicesBackend, pigeons: int, holes: int) -> None:
+    """The pigeonhole principle: exponential for CDCL solvers (a check that runs long)."""
+    at = [[b.boolean(f"p{i}h{j}") for j in range(holes)] for i in range(pigeons)]
+    for row in at:
+        b.constrain(b.or_(row))
+    for j in range(holes):
+        for i in range(pigeons):
+            for k in range(i):
+                b.constrain(b.not_(b.and_([at[i][j], at[k][j]])))
+
+
+def _long_check(pids) -> None:
+    import threading
+    import time
+
+    b = YicesBackend()
+    _pigeons(b, 14, 13)
+
+    def report() -> None:
+        while b.proc is None:
+            time.sleep(0.01)
+        pids.put(b.proc.pid)
+
+    threading.Thread(target=report, daemon=True).start()
+    b.check([], None)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_the_solver_dies_with_a_planner_killed_outright() -> None:
+    import multiprocessing
+    import os
+    import signal
+    import time
+
+    context = multiprocessing.get_context("fork")  # as a portfolio's members
+    pids = context.Queue()
+    member = context.Process(target=_long_check, args=(pids,))
+    member.start()
+    pid = pids.get(timeout=30)
+    os.kill(member.pid, signal.SIGKILL)  # how a portfolio stops the members that lost
+    member.join()
+    for _ in range(100):
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().split()[2]
+        except FileNotFoundError:
+            return
+        if state == "Z":
+            return
+        time.sleep(0.05)
+    os.kill(pid, signal.SIGKILL)
+    pytest.fail("yices-smt2 outlived the process that started it")
