@@ -104,7 +104,7 @@ def _progress(verbose: bool, member: str = "") -> Any:
 
 
 def outcome_json(out: Outcome) -> dict[str, Any]:
-    data: dict[str, Any] = {"status": out.status, "bound": out.bound}
+    data: dict[str, Any] = {"status": out.status, "bound": out.bound, "backend": out.backend}
     if out.plan is not None:
         data["makespan"] = format_time(out.plan.end())
         data["makespan_float"] = float(out.plan.end())
@@ -268,6 +268,7 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
     if opts["verbose"] and winner:
         click.echo(f"portfolio: {winner} answered", err=True)
     if opts["verbose"]:
+        click.echo(f"backend: {out.backend}", err=True)
         for name, seconds in out.timings.items():
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
         if out.waiting_points:

@@ -35,6 +35,7 @@ class Outcome:
     cone_rejected: int = 0  # ... in a first search with the cone of influence, given up
     resettled: int = 0  # models rejected before the search restarted with settle_rounds = 1
     waiting_points: int = 0  # happenings of the empty plan offered as starts (``wait_points``)
+    backend: str = ""  # the solver that searched (a preset may choose it: ``backend``)
 
     @property
     def exit_code(self) -> int:

@@ -69,12 +69,22 @@ def plan_task(
     ``backend``: the solver by name; None: the preset's (``backend``), else z3; the
     preset's ``nonlinear`` switches replace the others when ``task``'s motion is not
     linear in time."""
-    deadline = None if time_limit is None else time.time() + time_limit
     config = config.for_task(task)
     backend = backend or config.backend or "z3"
     share = bounds[config.bound_offset :: config.bound_stride]  # all of them by default
     search = Search(backend, share, emit_dir, optimize, on_bound, measure, stage, accept)
-    if config.goal_agenda and target_of(optimize, task) is None and emit_dir is None:
+    out = _plan_search(task, config, search, time_limit)
+    out.backend = backend
+    return out
+
+
+def _plan_search(
+    task: ir.Task, config: EncodingConfig, search: Search, time_limit: float | None
+) -> Outcome:
+    """The goal agenda where the preset asks for it, else (or when it fails) the
+    complete search; the latter again without the cone of influence if needed."""
+    deadline = None if time_limit is None else time.time() + time_limit
+    if config.goal_agenda and target_of(search.optimize, task) is None and search.emit_dir is None:
         reached = _plan_agenda(task, config, search, deadline)
         if reached is not None:
             return reached

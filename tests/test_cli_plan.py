@@ -56,6 +56,7 @@ def test_json_output(capsys: pytest.CaptureFixture[str]) -> None:
     data = json.loads(out)
     assert code == ExitCode.OK
     assert data["status"] == "plan" and data["bound"] == 1  # the wrap inside the interval
+    assert data["backend"] == "z3"  # neither --backend nor the preset names one
     assert [b["result"] for b in data["bounds"]] == ["unsat", "sat"]
     assert all(b["variables"] > 0 and b["assertions"] > 0 for b in data["bounds"])
     assert data["makespan"] == data["plan"]["end_time"]

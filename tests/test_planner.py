@@ -151,11 +151,11 @@ def test_a_presets_nonlinear_table_takes_over_on_chained_flows_only(
     mcua = load_task(ROOT / "domains/mcua-original.pddl", problem)
     out = planner.plan_task(mcua, config, bounds=range(0, 8), time_limit=120)
     assert out.status == "plan" and out.report is not None and out.report.valid
-    assert names and set(names) == {"yices"}
+    assert names and set(names) == {"yices"} and out.backend == "yices"
     names.clear()
     out = planner.plan_task(_tank(), config, bounds=range(0, 6))  # constant rates: as written
     assert out.status == "plan" and out.report is not None and out.report.valid
-    assert names and set(names) == {"z3"}
+    assert names and set(names) == {"z3"} and out.backend == "z3"
 
 
 def test_the_callers_backend_wins_over_the_presets(monkeypatch: pytest.MonkeyPatch) -> None:
