@@ -156,6 +156,7 @@ class EncodingConfig:
         self._check_solver_switches()
 
     def _check_solver_switches(self) -> None:
+        """A known back end; a ``nonlinear`` table of known switches with valid values."""
         if self.backend:
             from .backend_registry import BACKENDS
 
