@@ -5,7 +5,10 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from smtplan_amao.encoding_config import EncodingConfig
+import pytest
+
+from smtplan_amao.encoding_config import EncodingConfig, load_preset
+from smtplan_amao.errors import InputError
 
 ENCODINGS = Path(__file__).parent.parent / "encodings"
 
@@ -31,11 +34,6 @@ def test_every_preset_file_has_a_row() -> None:
 
 
 def test_a_nonlinear_table_is_read_and_checked(tmp_path: Path) -> None:
-    import pytest
-
-    from smtplan_amao.encoding_config import load_preset
-    from smtplan_amao.errors import InputError
-
     path = tmp_path / "mixed.toml"
     path.write_text(
         'random_seed = 7\n[nonlinear]\nbackend = "yices"\nrandom_seed = 0\n'
