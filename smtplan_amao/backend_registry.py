@@ -77,6 +77,11 @@ def make_backend(
     """A back end by name; ``preprocess`` asks for z3's simplifying pre-solver tactics
     (True: the usual ones; or the tactics by name); ``options``: z3's solver parameters
     (the other back ends have their own solvers and ignore them)."""
+    check_backend(name)
+    return BACKENDS[name](preprocess, options)
+
+
+def check_backend(name: str) -> None:
+    """An input error unless ``name`` is a back end of the registry."""
     if name not in BACKENDS:
         raise InputError("unknown backend", expected=" or ".join(BACKENDS), found=name)
-    return BACKENDS[name](preprocess, options)

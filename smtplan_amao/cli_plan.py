@@ -268,7 +268,8 @@ def _report(out: Outcome, opts: dict[str, Any], winner: str | None) -> None:
     if opts["verbose"] and winner:
         click.echo(f"portfolio: {winner} answered", err=True)
     if opts["verbose"]:
-        click.echo(f"backend: {out.backend}", err=True)
+        if out.backend:  # (none when no member of a portfolio answered)
+            click.echo(f"backend: {out.backend}", err=True)
         for name, seconds in out.timings.items():
             click.echo(f"time {name}: {seconds:.3f}s", err=True)
         if out.waiting_points:

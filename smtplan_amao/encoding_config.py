@@ -158,12 +158,9 @@ class EncodingConfig:
     def _check_solver_switches(self) -> None:
         """A known back end; a ``nonlinear`` table of known switches with valid values."""
         if self.backend:
-            from .backend_registry import BACKENDS
+            from .backend_registry import check_backend  # (z3 imported only when named)
 
-            if self.backend not in BACKENDS:
-                raise InputError(
-                    "unknown backend", expected=" or ".join(BACKENDS), found=self.backend
-                )
+            check_backend(self.backend)
         fixed = {"name", "description", "nonlinear"}
         unknown = sorted({k for k, _ in self.nonlinear} - (SWITCHES - fixed))
         if unknown:
