@@ -74,4 +74,6 @@ def fold(plan: Plan) -> Plan:
                 steps[j] = None
                 break
     kept = [s for s in steps if s is not None]
-    return Plan(steps=kept, end_time=plan.end_time, source=plan.source)
+    # the end stays where it was: a plan ending at its last end step says so only
+    # through that step, which folding removes
+    return Plan(steps=kept, end_time=plan.end(), source=plan.source)

@@ -173,3 +173,15 @@ def test_min_separation_needs_one_action_per_happening() -> None:
         EncodingConfig(actions_per_happening=1, min_separation="soon")
     with pytest.raises(InputError, match="negative"):
         EncodingConfig(actions_per_happening=1, min_separation=-1)
+
+
+def test_folding_keeps_an_end_given_only_by_the_last_end_step() -> None:
+    # a plan whose end is its last step (no end of its own) ends where that step was,
+    # also once the step is folded into its start: the end printed was 0 before
+    snaps = parse_plan(
+        "0: (pour@start e1 c1)\n0: (run-engine@start e1)\n4: (pour@end e1 c1)\n"
+        "20: (run-engine@end e1)\n"
+    )
+    assert snaps.end_time is None
+    folded = fold(snaps)
+    assert folded.end() == Fraction(20) and [s.time for s in folded.steps] == [0, 0]
