@@ -23,11 +23,13 @@ def preset_of(planner: str) -> str:
 
 
 def switches(preset: str) -> dict[str, Any]:
-    """The switches of a preset; of a portfolio ``A,B``, those of each member."""
-    from .encoding_config import get_preset
+    """The switches of a preset; of a portfolio (``A,B`` or a portfolio's name), those
+    of each member."""
+    from .encoding_config import get_preset, member_names
 
-    if "," in preset:
-        return {"portfolio": {name: switches(name) for name in preset.split(",")}}
+    names = member_names(preset)
+    if names != [preset]:
+        return {"portfolio": {name: switches(name) for name in names}}
     values = asdict(get_preset(preset))
     return {k: v for k, v in values.items() if k not in ("name", "description")}
 

@@ -89,12 +89,16 @@ def check_planner(spec: PlannerSpec) -> str | None:
         return None if shutil.which("java") else "ENHSP needs Java (no java on PATH)"
     if spec.kind == "smtplan":
         from .backend_registry import BACKENDS
-        from .encoding_config import presets
+        from .encoding_config import member_names
+        from .errors import InputError
 
-        unknown = [name for name in spec.config.split(",") if name not in presets()]
         if spec.backend and spec.backend not in BACKENDS:
             return f"unknown backend {spec.backend!r} (one of {', '.join(sorted(BACKENDS))})"
-        return f"unknown encoding preset {unknown[0]!r}" if unknown else None
+        try:
+            member_names(spec.config)
+        except InputError as exc:
+            return str(exc)
+        return None
     return None
 
 

@@ -8,6 +8,7 @@ error (for instance a plan the validator rejects: such a plan is never printed).
 from __future__ import annotations
 
 import json
+import os
 import resource
 import sys
 import time
@@ -22,14 +23,14 @@ from . import ir
 from .backend_registry import BACKENDS
 from .deepen import BoundRecord
 from .encode_flows import polynomial_part
-from .encoding_config import EncodingConfig, get_preset, presets
+from .encoding_config import DEFAULT_PRESET, EncodingConfig, get_preset, portfolios, presets
 from .errors import InputError, OutOfTime
 from .pipeline import load_task, timed
 from .plan import format_time, plan_to_json, write_val
 from .plan_durative import fold
 from .plan_optimize import AUTO_BUDGET_S, TARGETS
 from .planner import Outcome, plan_task
-from .portfolio import plan_portfolio
+from .portfolio import DEFAULT_ENCODING, members_for, plan_portfolio
 from .read_common import Warning_
 from .timebox import timebox
 
@@ -179,7 +180,25 @@ def _list_encodings(ctx: click.Context, _param: click.Parameter, value: bool) ->
         return
     for name, preset in presets().items():
         click.echo(f"{name}: {preset.description}")
+    for name, race in portfolios().items():
+        click.echo(f"{name}: {race.description} [{', '.join(race.members)}]")
     ctx.exit(0)
+
+
+COMPLETE_OPTIONS = ("bound_min", "bound_max", "step", "emit_smt2")  # ask for its bounds
+
+
+def _encoding_spec(ctx: click.Context, opts: dict[str, Any]) -> str:
+    """``--encoding``, else the race, or the complete search (``default``) when a bound,
+    ``--emit-smt2`` or an explicit ``--optimize`` target asks for what only it gives
+    (the least bound, every bound's formula, the optimum at the bound found)."""
+    if opts["encoding"] is not None:
+        return opts["encoding"]
+    source = ctx.get_parameter_source
+    given = any(source(o) != click.core.ParameterSource.DEFAULT for o in COMPLETE_OPTIONS)
+    return (
+        DEFAULT_PRESET if given or opts["optimize"] in ("makespan", "metric") else DEFAULT_ENCODING
+    )
 
 
 @click.command("plan")
@@ -187,9 +206,9 @@ def _list_encodings(ctx: click.Context, _param: click.Parameter, value: bool) ->
 @click.argument("problem", type=click.Path(dir_okay=False))
 @click.option(
     "--encoding",
-    default="default",
-    show_default=True,
-    help="Preset in encodings/; A,B: a portfolio, one process per preset, first plan wins.",
+    help="Preset in encodings/; A,B: a portfolio, one process per preset, first plan wins "
+    f"[default: {DEFAULT_ENCODING}; {DEFAULT_PRESET}, the complete search, with a bound, "
+    "--emit-smt2 or --optimize makespan/metric].",
 )
 @click.option(
     "--backend",
@@ -229,7 +248,8 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
 
     if opts["bound_min"] > opts["bound_max"]:
         raise InputError("--bound-min is larger than --bound-max")
-    configs = [get_preset(name.strip()) for name in opts["encoding"].split(",")]
+    names, note = members_for(_encoding_spec(ctx, opts), os.cpu_count() or 1)
+    configs = [get_preset(name) for name in names]
     many = len(configs) > 1  # a portfolio (plan_portfolio checks its size)
     warnings: list = []
     timings: dict[str, float] = {}
@@ -238,6 +258,8 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
         task = load_task(domain, problem, warnings, timings)
     left = None if limit is None else max(0.001, limit - (time.time() - began))
     print_warnings(warnings + _inactive_warnings(task, configs))
+    if note:
+        click.echo(note, err=True)
     verbose = opts["verbose"]
     _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
 

@@ -2,7 +2,8 @@
 
 Every switch is documented in ``encodings/README.md``. A preset is chosen by name
 (``--encoding NAME``); :func:`presets` maps every name found in ``encodings/`` to its
-:class:`EncodingConfig`.
+:class:`EncodingConfig`. A file whose one switch is ``portfolio`` (a list of preset
+names) names a race of presets instead (:class:`Portfolio`, :func:`member_names`).
 """
 
 from __future__ import annotations
@@ -17,7 +18,8 @@ from . import ir
 from .errors import InputError
 
 ENCODINGS_DIR = Path(__file__).resolve().parent.parent / "encodings"
-DEFAULT_PRESET = "default"
+DEFAULT_PRESET = "default"  # the switches' defaults: the complete search
+PORTFOLIO_KEYS = frozenset({"portfolio", "description"})
 
 
 @dataclass(frozen=True)
@@ -176,12 +178,16 @@ class EncodingConfig:
 SWITCHES = frozenset(f.name for f in fields(EncodingConfig))
 
 
-def load_preset(path: Path) -> EncodingConfig:
-    """Read one preset file; unknown keys are an input error, not silently ignored."""
+def _read(path: Path) -> dict[str, Any]:
     try:
-        data: dict[str, Any] = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as exc:
         raise InputError(f"cannot read encoding preset {path}: {exc}") from exc
+
+
+def load_preset(path: Path) -> EncodingConfig:
+    """Read one preset file; unknown keys are an input error, not silently ignored."""
+    data = _read(path)
     unknown = sorted(set(data) - SWITCHES)
     if unknown:
         raise InputError(f"unknown keys in {path.name}", found=", ".join(unknown))
@@ -198,14 +204,69 @@ def _pairs(table: dict[str, Any]) -> tuple[tuple[str, Any], ...]:
     return tuple(sorted((k, _pairs(v) if isinstance(v, dict) else v) for k, v in table.items()))
 
 
-def presets(directory: Path = ENCODINGS_DIR) -> dict[str, EncodingConfig]:
-    """Registry name -> preset, from every ``*.toml`` file of ``directory``."""
-    registry = {DEFAULT_PRESET: EncodingConfig()}
+@dataclass(frozen=True)
+class Portfolio:
+    """A race of presets under one name: one process per member, the first plan wins."""
+
+    name: str
+    description: str
+    members: tuple[str, ...]
+
+
+def _portfolio(path: Path, data: dict[str, Any], singles: dict[str, EncodingConfig]) -> Portfolio:
+    unknown = sorted(set(data) - PORTFOLIO_KEYS)
+    if unknown:
+        raise InputError(f"unknown keys in portfolio {path.name}", found=", ".join(unknown))
+    members = data["portfolio"]
+    if not isinstance(members, list) or not members or not all(m in singles for m in members):
+        raise InputError(
+            f"bad portfolio in {path.name}",
+            expected="a list of preset names (" + " or ".join(sorted(singles)) + ")",
+            found=repr(members),
+        )
+    return Portfolio(path.stem, str(data.get("description", "")), tuple(members))
+
+
+def _registries(
+    directory: Path = ENCODINGS_DIR,
+) -> tuple[dict[str, EncodingConfig], dict[str, Portfolio]]:
+    singles = {DEFAULT_PRESET: EncodingConfig()}
+    races: dict[str, tuple[Path, dict[str, Any]]] = {}
     if directory.is_dir():
         for path in sorted(directory.glob("*.toml")):
+            if "portfolio" in (data := _read(path)):
+                races[path.stem] = (path, data)  # checked once every single preset is known
+                continue
             preset = load_preset(path)
-            registry[preset.name] = preset
-    return registry
+            singles[preset.name] = preset
+    return singles, {name: _portfolio(p, d, singles) for name, (p, d) in races.items()}
+
+
+def presets(directory: Path = ENCODINGS_DIR) -> dict[str, EncodingConfig]:
+    """Registry name -> preset, from every ``*.toml`` file of ``directory`` that is not
+    a portfolio."""
+    return _registries(directory)[0]
+
+
+def portfolios(directory: Path = ENCODINGS_DIR) -> dict[str, Portfolio]:
+    """Registry name -> portfolio, from the files of ``directory`` with ``portfolio``."""
+    return _registries(directory)[1]
+
+
+def member_names(spec: str, directory: Path = ENCODINGS_DIR) -> list[str]:
+    """The presets ``--encoding SPEC`` runs: names separated by commas, a portfolio's
+    name standing for its members."""
+    singles, races = _registries(directory)
+    out: list[str] = []
+    for name in (n.strip() for n in spec.split(",")):
+        if name in races:
+            out += races[name].members
+        elif name in singles:
+            out.append(name)
+        else:
+            known = " or ".join(sorted([*singles, *races]))
+            raise InputError("unknown encoding preset", expected=known, found=name)
+    return out
 
 
 def get_preset(name: str) -> EncodingConfig:

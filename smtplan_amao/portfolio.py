@@ -19,7 +19,7 @@ import signal
 from collections.abc import Callable
 from typing import Any
 
-from .encoding_config import EncodingConfig
+from .encoding_config import EncodingConfig, member_names
 from .errors import ExitCode, InputError, SmtplanError
 from .outcome import Outcome
 
@@ -32,6 +32,7 @@ RANK = {
     "out-of-memory": 5,
 }
 Run = Callable[[EncodingConfig], Outcome]
+DEFAULT_ENCODING = "race"  # ``plan`` without ``--encoding`` (encodings/race.toml)
 
 
 class MemberFailed(SmtplanError):
@@ -50,6 +51,20 @@ def check_size(configs: list[EncodingConfig]) -> None:
             expected=f"at most {cores} presets",
             found=", ".join(c.name for c in configs),
         )
+
+
+def members_for(spec: str, cores: int) -> tuple[list[str], str]:
+    """The presets ``--encoding SPEC`` runs on ``cores`` and a warning (or ""): a
+    portfolio named in one word on fewer cores than it has members runs its first
+    members, one per core; a list written out by hand is checked by :func:`check_size`."""
+    names = member_names(spec)
+    if "," in spec or len(names) <= cores:
+        return names, ""
+    kept = names[:cores]
+    return (
+        kept,
+        f"warning: {cores} core(s): portfolio {spec} runs {', '.join(kept)} of {', '.join(names)}",
+    )
 
 
 def plan_portfolio(configs: list[EncodingConfig], run: Run) -> tuple[str, Outcome]:

@@ -78,7 +78,8 @@ def test_optimize_makespan(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_verbose_prints_phases_and_sizes(capsys: pytest.CaptureFixture[str]) -> None:
-    code, _, err = run([*TANK, "-v"], capsys)
+    # (the complete search: a portfolio's members print from their own processes)
+    code, _, err = run([*TANK, "--encoding", "default", "-v"], capsys)
     assert code == ExitCode.OK
     assert "bound 0: unsat" in err and "variables" in err and "time solve" in err
 
@@ -176,3 +177,40 @@ def test_list_encodings_needs_no_domain_or_problem(capsys: pytest.CaptureFixture
     code, out, _ = run(["--list-encodings"], capsys)
     names = [line.split(":")[0] for line in out.splitlines()]
     assert code == 0 and names[0] == "default" and "no-wait" in names
+
+
+ROOT = Path(__file__).resolve().parent.parent
+MCU = [
+    str(ROOT / "domains/mcu-modified.pddl"),
+    str(ROOT / "instances/problems/modified/mcu-0.5/n03-t2.pddl"),
+]
+
+
+def test_without_an_encoding_the_race_plans(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    plan_file = tmp_path / "p.plan"
+    code, out, _ = run([*MCU, "--format", "json", "--plan-file", str(plan_file)], capsys)
+    data = json.loads(out)
+    assert code == ExitCode.OK and data["encoding"] in ("agenda-widen", "agenda-seed-yices")
+    assert validate(load_task(*MCU), read_plan(plan_file)).valid
+
+
+@pytest.mark.parametrize("option", [["--bound-max", "30"], ["--bound-min", "0"], ["--step", "1"]])
+def test_a_bound_option_asks_for_the_complete_search(
+    option: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    # the least bound is 1 here; the race's agendas join searches of more happenings
+    code, out, _ = run([*MCU, *option, "--format", "json"], capsys)
+    data = json.loads(out)
+    assert code == ExitCode.OK and "encoding" not in data and data["bound"] == 1
+    assert [b["result"] for b in data["bounds"]] == ["unsat", "sat"]
+
+
+def test_the_race_prints_each_member_s_progress() -> None:
+    # the members print from their own processes: seen on the real standard error
+    args = [sys.executable, "-m", "smtplan_amao.cli", "plan", *MCU, "-v"]
+    done = subprocess.run(args, capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == ExitCode.OK
+    assert "[agenda-widen] search 1, bound 0:" in done.stderr
+    assert "portfolio: " in done.stderr and " answered" in done.stderr

@@ -7,7 +7,13 @@ from pathlib import Path
 
 import pytest
 
-from smtplan_amao.encoding_config import EncodingConfig, load_preset
+from smtplan_amao.encoding_config import (
+    EncodingConfig,
+    load_preset,
+    member_names,
+    portfolios,
+    presets,
+)
 from smtplan_amao.errors import InputError
 
 ENCODINGS = Path(__file__).parent.parent / "encodings"
@@ -55,3 +61,33 @@ def test_a_nonlinear_table_is_read_and_checked(tmp_path: Path) -> None:
         path.write_text(text)
         with pytest.raises(InputError, match=word):
             load_preset(path)
+
+
+def test_a_portfolio_file_names_its_members(tmp_path: Path) -> None:
+    (tmp_path / "fast.toml").write_text('goal_agenda = true\ndescription = "one"\n')
+    (tmp_path / "pair.toml").write_text('description = "two"\nportfolio = ["default", "fast"]\n')
+    assert sorted(presets(tmp_path)) == ["default", "fast"]  # a portfolio is no preset
+    assert portfolios(tmp_path)["pair"].members == ("default", "fast")
+    assert member_names("pair", tmp_path) == ["default", "fast"]
+    assert member_names("fast, pair", tmp_path) == ["fast", "default", "fast"]
+    with pytest.raises(InputError, match="unknown encoding preset"):
+        member_names("pair,nope", tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('portfolio = ["default", "nope"]\n', "bad portfolio"),
+        ("portfolio = []\n", "bad portfolio"),
+        ('portfolio = "default"\n', "bad portfolio"),
+        ('portfolio = ["default"]\ngoal_agenda = true\n', "unknown keys in portfolio"),
+    ],
+)
+def test_a_bad_portfolio_file_is_an_input_error(tmp_path: Path, text: str, message: str) -> None:
+    (tmp_path / "pair.toml").write_text(text)
+    with pytest.raises(InputError, match=message):
+        portfolios(tmp_path)
+
+
+def test_the_shipped_race_runs_two_shipped_presets() -> None:
+    assert member_names("race") == ["agenda-widen", "agenda-seed-yices"]

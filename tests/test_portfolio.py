@@ -163,3 +163,25 @@ def test_a_member_stopped_by_the_cpu_limit_is_out_of_time() -> None:
         return Outcome("plan")
 
     assert portfolio.plan_portfolio(_configs(), run)[1].status == "out-of-time"
+
+
+def test_a_named_portfolio_on_too_few_cores_runs_its_first_members() -> None:
+    assert portfolio.members_for("race", 2) == (["agenda-widen", "agenda-seed-yices"], "")
+    names, warning = portfolio.members_for("race", 1)
+    assert names == ["agenda-widen"]
+    assert "1 core(s): portfolio race runs agenda-widen of" in warning
+    # a list written out by hand is the caller's: check_size refuses it on one core
+    assert portfolio.members_for("agenda-widen,agenda-seed", 1)[0] == [
+        "agenda-widen",
+        "agenda-seed",
+    ]
+
+
+def test_plan_on_one_core_runs_the_race_s_first_member(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    code = main(["plan", DOMAIN, PROBLEM, "--format", "json"])
+    captured = capsys.readouterr()
+    assert code == ExitCode.OK and json.loads(captured.out)["status"] == "plan"
+    assert "portfolio race runs agenda-widen" in captured.err
