@@ -35,17 +35,21 @@ from .read_common import Warning_
 from .timebox import timebox
 
 
-def _limit_memory(megabytes: int | None) -> None:
-    """Cap the address space (Python and z3) and tell z3 its own budget."""
+def _limit_memory(megabytes: int | None, members: int = 1) -> None:
+    """Cap the address space (Python and z3) and tell z3 its own budget. The
+    ``members`` of a portfolio (forked after this) share what is not yet in use: each
+    may grow by an equal part of it, so that together they keep to the limit."""
     if megabytes is None:
         return
     import z3
 
     in_use = _address_space_mb()
-    if megabytes < in_use + 32:  # z3 cannot even start below this: report, do not crash
-        raise MemoryError(f"--memory-limit {megabytes} MB is below the {in_use} MB in use")
-    z3.set_param("memory_max_size", max(16, int((megabytes - in_use) * 0.8)))
-    limit = megabytes * 1024 * 1024
+    share = (megabytes - in_use) // members
+    if share < 32:  # z3 cannot even start below this: report, do not crash
+        each = f" ({members} processes)" if members > 1 else ""
+        raise MemoryError(f"--memory-limit {megabytes} MB is below the {in_use} MB in use{each}")
+    z3.set_param("memory_max_size", max(16, int(share * 0.8)))
+    limit = (in_use + share) * 1024 * 1024
     _, hard = resource.getrlimit(resource.RLIMIT_AS)
     if hard != resource.RLIM_INFINITY:
         limit = min(limit, hard)
@@ -261,7 +265,8 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
     if note:
         click.echo(note, err=True)
     verbose = opts["verbose"]
-    _limit_memory(opts["memory_limit"])  # after parsing and imports: the search is capped
+    # after parsing and imports: the search is capped
+    _limit_memory(opts["memory_limit"], len(configs))
 
     def run(config: EncodingConfig) -> Outcome:
         emit = Path(opts["emit_smt2"]) if opts["emit_smt2"] else None

@@ -173,6 +173,34 @@ def test_out_of_memory() -> None:
         assert "out of memory" in proc.stderr and proc.stdout == ""
 
 
+def test_a_portfolio_s_members_share_the_memory_limit() -> None:
+    # a subprocess: the cap must not hit the test process; 40 MB more than in use is
+    # room for one process (32 MB at least) but not for two
+    code = (
+        "import resource, sys\n"
+        "from smtplan_amao import cli_plan\n"
+        "import z3\n"
+        "limit = cli_plan._address_space_mb() + 40\n"
+        "members = int(sys.argv[1])\n"
+        "try:\n"
+        "    cli_plan._limit_memory(limit, members)\n"
+        "except MemoryError as exc:\n"
+        "    print('refused', exc)\n"
+        "else:\n"
+        "    cap = resource.getrlimit(resource.RLIMIT_AS)[0] // 2**20\n"
+        "    print('capped', limit - cap)\n"
+    )
+    outputs = [
+        subprocess.run(
+            [sys.executable, "-c", code, members], capture_output=True, text=True, timeout=60
+        ).stdout
+        for members in ("1", "2")
+    ]
+    assert outputs[0].startswith("capped ")  # one process: the whole limit
+    assert int(outputs[0].split()[1]) <= 1  # (in use measured again: a MB or so)
+    assert outputs[1].startswith("refused") and "(2 processes)" in outputs[1]
+
+
 def test_list_encodings_needs_no_domain_or_problem(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(["--list-encodings"], capsys)
     names = [line.split(":")[0] for line in out.splitlines()]
