@@ -1,9 +1,10 @@
 """Event cascades of a happening: forced levels of events, livelock and fixpoint checks.
 
 A level fires every candidate event enabled at its state (exactly now or just after,
-under the settled motion), all together; the validator then settles the activities of
-the processes with Boolean effects again and applies those effects, so an event whose
-effect a process undoes is a livelock. See ``encodings/README.md``.
+under the settled motion), all together. The Boolean effects of the processes that run
+hold just after the instant: an event reads them in its right limit only, and the state
+after the cascade carries them into the interval; an event whose effect a process undoes
+and that is enabled again just after now is a livelock. See ``encodings/README.md``.
 """
 
 from __future__ import annotations
@@ -33,40 +34,53 @@ def cascade(
     hv: HappeningVars,
 ) -> SymState:
     b = enc.b
-    state, motion = effects_fixpoint(enc, f"h{i}.{tag}.p", state, motion)
+    # the state just after now: with the Boolean effects of the processes that run
+    right, motion = effects_fixpoint(enc, f"h{i}.{tag}.p", state, motion)
     proc_readers = enc.process_readers
     candidates = unique([*candidates, *proc_readers])
     for level in range(enc.config.cascade_depth):
         if not candidates:
-            return state
+            return right
         fires = [(e, b.boolean(smt_name("fire", i, tag, level, e.name))) for e in candidates]
         for ev, var in fires:
-            enc.require(b.iff(var, enc.conds.enabled(ev.precondition, state, motion)))
+            enc.require(b.iff(var, enabled(enc, ev.precondition, state, right, motion)))
         hv.fired.extend((ev.name, var) for ev, var in fires)
         side: list[Term] = []
         guarded = [(var, ev.effects) for ev, var in fires]
         new = apply_guarded(enc.conds, guarded, state, enc.fresh(f"h{i}.{tag}.{level}"), side)
         for term in side:
             enc.require(term)
-        # the validator settles the activities again and applies the Boolean effects
-        # of the active processes before each level: an event whose effect a process
-        # undoes is a livelock
+        # the validator settles the activities again before each level and reads the
+        # Boolean effects of the running processes just after now: an event whose
+        # effect a process undoes, enabled again there, is a livelock
         written = set().union(*(effect_writes(ev.effects) for ev in candidates))
         prefix = f"set.{i}.{tag}.{level}"
         if enc.feedback:  # flags steer the motion: settle everything again, as the validator
             motion = enc.settled_motion(prefix, new, None)
         else:
             motion = resettle_effectful(enc, prefix, new, motion, written)
-        new, motion = effects_fixpoint(enc, f"h{i}.{tag}.p{level}", new, motion)
+        after, motion = effects_fixpoint(enc, f"h{i}.{tag}.p{level}", new, motion)
         for ev, var in fires:  # livelock: still enabled right after firing
-            enc.require(b.implies(var, b.not_(enc.conds.enabled(ev.precondition, new, motion))))
+            still = enabled(enc, ev.precondition, new, after, motion)
+            enc.require(b.implies(var, b.not_(still)))
         readers = [e for v in sorted(written) for e in enc.readers.get(v, [])]
         moved = enc.moved if enc.feedback else []  # the re-settled motion may start any
         candidates = unique([*readers, *proc_readers, *moved] if readers else [])
-        state = new
+        state, right = new, after
     for ev in candidates:  # the fixpoint is reached within the depth
-        enc.require(b.not_(enc.conds.enabled(ev.precondition, state, motion)))
-    return state
+        enc.require(b.not_(enabled(enc, ev.precondition, state, right, motion)))
+    return right
+
+
+def enabled(
+    enc: HappeningEncoder, cond: ir.Condition, now: SymState, right: SymState, motion: Motion
+) -> Term:
+    """An event's precondition at an instant: exactly on ``now``, or just after it on
+    ``right`` (``now`` with the Boolean effects of the running processes) under
+    ``motion``; the validator's reading (``simstep.enabled_across``)."""
+    if right is now or not cond_vars(cond) & enc.process_writes:  # the flags unread:
+        return enc.conds.enabled(cond, now, motion)  # the usual reading (memoised)
+    return enc.b.or_([enc.conds.holds(cond, now), enc.conds.holds(cond, right, motion)])
 
 
 def resettle_effectful(

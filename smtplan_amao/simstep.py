@@ -108,6 +108,22 @@ def enabled_events(
     return found
 
 
+def enabled_across(
+    events: Sequence[ir.GroundEvent], now: State, right: State, signs: Signs
+) -> list[ir.GroundEvent]:
+    """The events enabled at an instant whose state is ``now`` exactly and ``right``
+    just after it (the Boolean effects of the processes that run from it on): exactly
+    true on ``now``, or true on ``right`` under the motion (``signs``, read on
+    ``right``, whose values are those of ``now``)."""
+    exact, sign_of = signs
+    at_now, after = exact_signs(now), sign_of or exact
+    return [
+        e
+        for e in events
+        if holds_with(e.precondition, now, at_now) or holds_with(e.precondition, right, after)
+    ]
+
+
 def _signs(state: State, dyn: Dynamics) -> Signs:
     exact = exact_signs(state)
     return exact, right_signs(state, dyn.rates, exact) if dyn.rates else None

@@ -27,9 +27,14 @@ Semantics, case by case:
   flow depends on the active processes, activity is iterated to a fixpoint.
   Action preconditions and the goal are checked exactly at their instant.
 * **Processes** active at the same time add their rate terms per fluent. Their
-  discrete (Boolean) effects, as in the paper's Original formulation, take effect
-  at every happening at which the process is active, starting at the instant it
-  becomes active; they are applied as a cascade level.
+  discrete (Boolean) effects, as in the paper's Original formulation, hold where the
+  process runs: on the interval after each instant at which it is active. An event
+  at that instant reads them in its right limit only (its precondition holds exactly
+  at ``t`` on the instant's state, or on ``(t, t + eps)`` with them), and the state
+  after the instant's cascade carries them into the interval. So an event that
+  clears a flag a running process sets fires once where its precondition holds only
+  at the instant (a link at 360 that gravity turns away at once), and is a livelock
+  where it holds after the instant too.
 * **Flow.** Between happenings the system is integrated in closed form
   (:mod:`smtplan_amao.flows`). A happening is created at the earliest instant in
   the interval at which an event becomes enabled or a process's activity changes:
@@ -150,19 +155,18 @@ class _Run:
         (after its last action: the motion that follows the instant decides them)."""
         previous: set[str] = set()
         for _ in range(self.max_cascade):
-            self.dyn, signs = settle_with_signs(self.task, self.state) or self._chatter()
-            # (discrete effects first: few processes have any, and ``active`` is a tuple)
-            procs = [p for p in self.task.processes if p.effects and p.name in self.dyn.active]
-            after = self._apply([e for p in procs for e in p.effects])
-            if after != self.state:
-                self.state = after
-                continue
-            gated = open_rests(self.task.events, self.state.true)
-            events = [(e, rest) for e, rest in gated if final or not e.invariant]
-            fired = enabled_events(
-                [e for e, _ in events], self.state, self.dyn, signs, [r for _, r in events]
-            )
+            right, signs = self._running()
+            if right is self.state:
+                gated = open_rests(self.task.events, self.state.true)
+                events = [(e, rest) for e, rest in gated if final or not e.invariant]
+                fired = enabled_events(
+                    [e for e, _ in events], self.state, self.dyn, signs, [r for _, r in events]
+                )
+            else:  # the running processes' flags count just after now only
+                events = [e for e in self.task.events if final or not e.invariant]
+                fired = simstep.enabled_across(events, self.state, right, signs)
             if not fired:
+                self.state = right  # the interval after the instant starts with them
                 return
             again = [e.name for e in fired if e.name in previous]
             if again:
@@ -173,12 +177,29 @@ class _Run:
             previous = {e.name for e in fired}
         raise self.fail("livelock", f"event cascade deeper than {self.max_cascade} levels")
 
+    def _running(self) -> tuple[State, simstep.Signs]:
+        """The state just after now: the instant's state with the Boolean effects of the
+        processes that run from now on (settled again where those effects steer them),
+        and the signs there; ``self.dyn`` the settled motion."""
+        state = self.state
+        for _ in range(self.max_cascade):
+            self.dyn, signs = settle_with_signs(self.task, state) or self._chatter()
+            # (few processes have discrete effects, and ``active`` is a tuple)
+            procs = [p for p in self.task.processes if p.effects and p.name in self.dyn.active]
+            if not procs:
+                return state, signs
+            after = self._apply([e for p in procs for e in p.effects], state)
+            if after == state:
+                return state, signs
+            state = after
+        raise self.fail("livelock", f"process effects deeper than {self.max_cascade} levels")
+
     def _chatter(self) -> NoReturn:
         raise self.fail("zeno", "process activity does not settle (chattering)")
 
-    def _apply(self, effects: list[ir.Effect]) -> State:
+    def _apply(self, effects: list[ir.Effect], state: State | None = None) -> State:
         try:
-            return apply_effects(effects, self.state)
+            return apply_effects(effects, self.state if state is None else state)
         except EffectConflict as exc:
             raise self.fail("effect", exc.message) from exc
 

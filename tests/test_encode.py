@@ -61,6 +61,18 @@ def test_an_event_a_process_undoes_is_a_livelock() -> None:
     assert validate(task, plan).failure.kind == "livelock"
 
 
+@pytest.mark.parametrize("backend", ["z3", "pysmt"])
+def test_an_event_that_clears_a_running_process_s_flag_once_is_planned(backend: str) -> None:
+    # (half) clears the pump's flag at x = 5, which the pump passes at once: the flag
+    # holds just after the instant, so the event fires once (before the encoder read the
+    # process effects just after now only, this was a livelock and had no plan)
+    task, enc, result = solve("flag-pass", "flag-pass", backend)
+    assert result.status == "sat"
+    plan, report = decode(task, enc, result.bound)
+    assert report.valid, report.describe()
+    assert any("(half)" in h.events for h in report.happenings)
+
+
 def test_irrational_event_time_gives_rational_plan() -> None:
     task, enc, result = solve("fall", "fall-irrational")
     plan, report = decode(task, enc, result.bound)

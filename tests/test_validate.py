@@ -276,3 +276,21 @@ def test_amao_original_formulation_goal_before_wrap():
     assert not report.valid
     assert report.failure.condition == "(= (angle l2 zaxes) 0)"
     assert report.final_state.values["(angle l2 zaxes)"] == Fraction(1439, 4)
+
+
+def test_a_running_process_s_flag_holds_just_after_the_instant():
+    # (half) clears the pump's flag at x = 5; the pump runs on, so its flag holds just
+    # after the instant and on the interval, and (half) is not enabled again there
+    _, report = run("flag-pass", "flag-pass", "flag-pass")
+    assert report.valid, report.describe()
+    assert events_at(report) == [(5, ["(half)"])]
+    at_five = next(h for h in report.happenings if h.time == 5)
+    assert "(flag)" in at_five.state.true and "(passed)" in at_five.state.true
+
+
+def test_an_event_a_running_process_undoes_just_after_now_is_a_livelock():
+    # (clear) reads the flag only: the pump sets it again just after now, where the
+    # event holds again
+    task = load_task(D / "flag-fight-domain.pddl", D / "flag-fight-problem.pddl")
+    report = validate(task, parse_plan("0: (start)\n; end 2\n"))
+    assert report.failure.kind == "livelock" and "(clear)" in report.failure.message
