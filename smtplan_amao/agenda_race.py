@@ -12,14 +12,13 @@ lookaheads); a race per search takes the faster at every step.
 from __future__ import annotations
 
 import multiprocessing
-import os
 from collections.abc import Callable
 from dataclasses import replace
 
 from .backend_registry import takes_seed
 from .encoding_config import EncodingConfig
 from .outcome import Outcome
-from .portfolio import plan_portfolio
+from .portfolio import available_cores, plan_portfolio
 
 
 def race_search(
@@ -31,7 +30,7 @@ def race_search(
     seed = config.agenda_race_seed
     if not seed or not takes_seed(backend):
         return run(config)
-    if (os.cpu_count() or 1) < 2 or multiprocessing.current_process().daemon:
+    if available_cores() < 2 or multiprocessing.current_process().daemon:
         return run(config)
     other = replace(config, random_seed=seed)
     return plan_portfolio([config, other], run)[1]

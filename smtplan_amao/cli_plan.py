@@ -8,7 +8,6 @@ error (for instance a plan the validator rejects: such a plan is never printed).
 from __future__ import annotations
 
 import json
-import os
 import resource
 import sys
 import time
@@ -252,7 +251,7 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
 
     if opts["bound_min"] > opts["bound_max"]:
         raise InputError("--bound-min is larger than --bound-max")
-    names, note = members_for(_encoding_spec(ctx, opts), os.cpu_count() or 1)
+    names, note = members_for(_encoding_spec(ctx, opts))
     configs = [get_preset(name) for name in names]
     many = len(configs) > 1  # a portfolio (plan_portfolio checks its size)
     warnings: list = []

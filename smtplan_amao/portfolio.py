@@ -17,10 +17,12 @@ import os
 import queue as queue_module
 import signal
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 from .encoding_config import EncodingConfig, member_names
 from .errors import ExitCode, InputError, SmtplanError
+from .lifetime import die_with_parent
 from .outcome import Outcome
 
 RANK = {
@@ -43,8 +45,27 @@ class MemberFailed(SmtplanError):
         self.exit_code = exit_code
 
 
+CPU_MAX = Path("/sys/fs/cgroup/cpu.max")  # cgroup v2: "QUOTA PERIOD", or "max PERIOD"
+
+
+def available_cores() -> int:
+    """The cores this process may use: those of its CPU affinity, at most the whole
+    cores of its cgroup's CPU quota (a container allowed 1.5 cores of 8 gets 1)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cores = os.cpu_count() or 1
+    try:
+        quota, period = CPU_MAX.read_text().split()[:2]
+        if quota != "max":
+            cores = min(cores, int(quota) // int(period))
+    except (OSError, ValueError):  # no cgroup v2 quota readable: the affinity decides
+        pass
+    return max(1, cores)
+
+
 def check_size(configs: list[EncodingConfig]) -> None:
-    cores = os.cpu_count() or 1
+    cores = available_cores()
     if len(configs) > cores:
         raise InputError(
             "a portfolio runs one process per preset, at most one per core",
@@ -53,10 +74,12 @@ def check_size(configs: list[EncodingConfig]) -> None:
         )
 
 
-def members_for(spec: str, cores: int) -> tuple[list[str], str]:
-    """The presets ``--encoding SPEC`` runs on ``cores`` and a warning (or ""): a
-    portfolio named in one word on fewer cores than it has members runs its first
-    members, one per core; a list written out by hand is checked by :func:`check_size`."""
+def members_for(spec: str, cores: int | None = None) -> tuple[list[str], str]:
+    """The presets ``--encoding SPEC`` runs on ``cores`` (None: :func:`available_cores`)
+    and a warning (or ""): a portfolio named in one word on fewer cores than it has
+    members runs its first members, one per core; a list written out by hand is
+    checked by :func:`check_size`."""
+    cores = available_cores() if cores is None else cores
     names = member_names(spec)
     if "," in spec or len(names) <= cores:
         return names, ""
@@ -72,8 +95,9 @@ def plan_portfolio(configs: list[EncodingConfig], run: Run) -> tuple[str, Outcom
     check_size(configs)
     context = multiprocessing.get_context("fork")  # the ground task is shared, not pickled
     results: Any = context.Queue()
+    parent = os.getpid()
     members = [
-        context.Process(target=_member, args=(results, k, run, config), daemon=True)
+        context.Process(target=_member, args=(results, k, run, config, parent), daemon=True)
         for k, config in enumerate(configs)
     ]
     for member in members:
@@ -97,7 +121,8 @@ def plan_portfolio(configs: list[EncodingConfig], run: Run) -> tuple[str, Outcom
     return _decide(configs, answers)
 
 
-def _member(results: Any, k: int, run: Run, config: EncodingConfig) -> None:
+def _member(results: Any, k: int, run: Run, config: EncodingConfig, parent: int) -> None:
+    die_with_parent(parent)  # a planner killed outright takes its members with it
     try:
         results.put((k, "outcome", run(config)))
     except MemoryError as exc:

@@ -17,11 +17,12 @@ from smtplan_amao.outcome import Outcome
 from smtplan_amao.pipeline import load_task
 from smtplan_amao.plan import read_plan
 from smtplan_amao.planner import plan_task
+from smtplan_amao.portfolio import available_cores
 from smtplan_amao.validate import validate
 
 ROOT = Path(__file__).parent.parent
 RACED = EncodingConfig(goal_agenda=True, agenda_race_seed=1000)
-two_cores = pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="a race needs two cores")
+two_cores = pytest.mark.skipif(available_cores() < 2, reason="a race needs two cores")
 
 
 def _task(domain: str, problem: str) -> ir.Task:
@@ -56,7 +57,7 @@ def test_without_a_seed_the_search_runs_here_once() -> None:
 @pytest.mark.parametrize("why", ["one core", "no seeds"])
 def test_one_core_or_a_back_end_without_seeds_searches_here(monkeypatch, why: str) -> None:
     if why == "one core":
-        monkeypatch.setattr(agenda_race.os, "cpu_count", lambda: 1)
+        monkeypatch.setattr(agenda_race, "available_cores", lambda: 1)
     backend = "z3" if why == "one core" else "pysmt"
     out = race_search(RACED, backend, _where)
     assert out.reason == f"{os.getpid()} 0" and out.status == "no-plan-in-bound"

@@ -3,8 +3,13 @@ every other ending keeps its documented exit code."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -40,7 +45,7 @@ def test_the_portfolio_prints_a_plan_the_validator_accepts(
 def test_more_presets_than_cores_is_an_input_error(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    monkeypatch.setattr(portfolio, "available_cores", lambda: 1)
     assert main(["plan", DOMAIN, PROBLEM, "--encoding", PAIR]) == ExitCode.INPUT_ERROR
     assert "at most one per core" in capsys.readouterr().err
 
@@ -51,7 +56,7 @@ def _configs() -> list[EncodingConfig]:
 
 @pytest.fixture
 def two_cores(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(portfolio, "available_cores", lambda: 2)
 
 
 @pytest.mark.usefixtures("two_cores")
@@ -138,7 +143,7 @@ def test_a_share_needs_an_offset_below_its_stride() -> None:
 
 
 def test_the_two_shares_plan_together(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    if (os.cpu_count() or 1) < 2:
+    if portfolio.available_cores() < 2:
         pytest.skip("a portfolio of two needs two cores")
     plan_file = tmp_path / "p.plan"
     args = ["plan", DOMAIN, PROBLEM, "--encoding", "bounds-even,bounds-odd"]
@@ -180,8 +185,67 @@ def test_a_named_portfolio_on_too_few_cores_runs_its_first_members() -> None:
 def test_plan_on_one_core_runs_the_race_s_first_member(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    monkeypatch.setattr(portfolio, "available_cores", lambda: 1)
     code = main(["plan", DOMAIN, PROBLEM, "--format", "json"])
     captured = capsys.readouterr()
     assert code == ExitCode.OK and json.loads(captured.out)["status"] == "plan"
     assert "portfolio race runs agenda-widen" in captured.err
+
+
+def test_the_cores_available_are_the_affinity_s_within_the_cgroup_quota(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    monkeypatch.setattr(os, "sched_getaffinity", lambda _pid: {0, 1, 2, 3})
+    monkeypatch.setattr(portfolio, "CPU_MAX", tmp_path / "none")  # no quota readable
+    assert portfolio.available_cores() == 4
+    quota = tmp_path / "cpu.max"
+    monkeypatch.setattr(portfolio, "CPU_MAX", quota)
+    for text, cores in [("max 100000\n", 4), ("150000 100000\n", 1), ("50000 100000\n", 1)]:
+        quota.write_text(text)  # (half a core is still one process)
+        assert portfolio.available_cores() == cores, text
+    quota.write_text("200000 100000\n")
+    monkeypatch.setattr(os, "sched_getaffinity", lambda _pid: {3})
+    assert portfolio.available_cores() == 1  # the affinity allows one
+
+
+def _children(pid: int) -> list[int]:
+    path = Path(f"/proc/{pid}/task/{pid}/children")
+    try:
+        return [int(p) for p in path.read_text().split()]
+    except FileNotFoundError:
+        return []
+
+
+def _gone(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] == "Z"
+    except FileNotFoundError:
+        return True
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_the_members_die_with_a_planner_killed_outright() -> None:
+    # a problem the race does not solve in seconds (unsolved by every run at 300 s)
+    hard = [
+        str(ROOT / "domains/mcua-original.pddl"),
+        str(ROOT / "instances/problems/original/mcua-0.1/n12-t1.pddl"),
+    ]
+    args = [sys.executable, "-m", "smtplan_amao.cli", "plan", *hard, "--time-limit", "120"]
+    planner = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    members: list[int] = []
+    for _ in range(600):  # the members start after parsing and grounding
+        members = _children(planner.pid)
+        if len(members) >= 2 or planner.poll() is not None:
+            break
+        time.sleep(0.05)
+    assert len(members) >= 2, "the race started no members"
+    planner.send_signal(signal.SIGKILL)  # no atexit runs: only the kernel can stop them
+    planner.wait()
+    for _ in range(100):
+        if all(_gone(pid) for pid in members):
+            return
+        time.sleep(0.05)
+    for pid in members:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, signal.SIGKILL)
+    pytest.fail("a portfolio member outlived the planner killed outright")
