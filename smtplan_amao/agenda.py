@@ -58,6 +58,8 @@ RATIONAL_BUDGET_S = 1.0  # ... and seconds: after irrational crossings every ste
 # start after an irrational end took at most 0.45 s; 16 of the 30 that found none ran
 # to the box, 2 s then)
 MIN_SHARE_S = 2.0  # a search's least share of the time before its group is postponed
+OPEN_SHARE_S = 60.0  # a search's share without a deadline: one hopeless check (hours on
+# a bound of nonlinear arithmetic) must not keep the complete search from ever running
 RESTARTS = 2  # times the agenda starts again with the group that failed last first
 Accept = Callable[[Plan, ValidationReport], bool]  # may the next search start after it?
 Bounds = tuple[int, int | None]  # a search's least bound to check and its top (None: its own)
@@ -226,10 +228,13 @@ def _holding(todo: list[Group], reached: list[Group], state: State) -> list[Grou
     return out
 
 
-def _share(left: float | None, searches: int) -> float | None:
+def _share(left: float | None, searches: int) -> float:
     """A search's time: an equal share of the time left among the ``searches`` that may
-    follow (at least :data:`MIN_SHARE_S`); a last search gets all of it."""
-    if left is None or searches <= 1:
+    follow (at least :data:`MIN_SHARE_S`); a last search gets all of it; without a
+    deadline (``left`` None), :data:`OPEN_SHARE_S` each."""
+    if left is None:
+        return OPEN_SHARE_S
+    if searches <= 1:
         return left
     return min(left, max(MIN_SHARE_S, left / searches))
 

@@ -412,6 +412,34 @@ def test_a_search_past_its_share_of_the_time_is_stopped(monkeypatch) -> None:
     assert validate(task, outcome.plan).valid
 
 
+def test_without_a_deadline_a_search_keeps_to_its_open_share(monkeypatch) -> None:
+    # no time limit at all: a search that would run for ever is stopped at its share,
+    # and the complete search runs after the agenda (before, it waited for ever)
+    import time
+
+    from smtplan_amao import agenda, planner
+
+    inner = planner._plan_task
+    limits: list[float | None] = []
+
+    def endless(task, config, search, time_left):
+        if not search.stage:
+            return inner(task, config, search, time_left)
+        limits.append(time_left)
+        while True:  # the time box of the search ends it
+            time.sleep(0.01)
+
+    monkeypatch.setattr(planner, "_plan_task", endless)
+    monkeypatch.setattr(agenda, "OPEN_SHARE_S", 0.2)
+    monkeypatch.setattr(planner, "STAGE_GRACE", 1.0)
+    monkeypatch.setattr(planner, "STAGE_GRACE_S", 0.1)
+    task = _task("nog-modified", "modified/nog/n03-t1")
+    outcome = plan_task(task, AGENDA, bounds=range(31), time_limit=None)
+    assert limits and all(limit is not None and 0 < limit <= 0.2 for limit in limits)
+    assert outcome.status == "plan" and not outcome.reason.startswith("goal agenda")
+    assert validate(task, outcome.plan).valid
+
+
 def _searched(name: str, config: EncodingConfig) -> tuple[ir.Task, Any, list[tuple[int, int]]]:
     """A fixture planned with ``config``: the task, the outcome and the (search, bound)
     of every check."""
