@@ -227,18 +227,31 @@ def _portfolio(path: Path, data: dict[str, Any], singles: dict[str, EncodingConf
     return Portfolio(path.stem, str(data.get("description", "")), tuple(members))
 
 
-def _registries(
-    directory: Path = ENCODINGS_DIR,
-) -> tuple[dict[str, EncodingConfig], dict[str, Portfolio]]:
+Registries = tuple[dict[str, EncodingConfig], dict[str, Portfolio]]
+_READ: dict[Path, tuple[tuple, Registries]] = {}  # directory -> (its files' stats, registries)
+
+
+def _registries(directory: Path = ENCODINGS_DIR) -> Registries:
+    """The presets and portfolios of ``directory``, read once while its files stay as
+    they are (``plan`` asks for the names, then for each member's preset)."""
+    paths = sorted(directory.glob("*.toml")) if directory.is_dir() else []
+    stats = tuple((p.name, (st := p.stat()).st_mtime_ns, st.st_size) for p in paths)
+    found = _READ.get(directory)
+    if found is None or found[0] != stats:
+        found = _READ[directory] = (stats, _read_registries(paths))
+    singles, races = found[1]
+    return dict(singles), dict(races)  # the callers' own copies
+
+
+def _read_registries(paths: list[Path]) -> Registries:
     singles = {DEFAULT_PRESET: EncodingConfig()}
     races: dict[str, tuple[Path, dict[str, Any]]] = {}
-    if directory.is_dir():
-        for path in sorted(directory.glob("*.toml")):
-            if "portfolio" in (data := _read(path)):
-                races[path.stem] = (path, data)  # checked once every single preset is known
-                continue
-            preset = load_preset(path)
-            singles[preset.name] = preset
+    for path in paths:
+        if "portfolio" in (data := _read(path)):
+            races[path.stem] = (path, data)  # checked once every single preset is known
+            continue
+        preset = load_preset(path)
+        singles[preset.name] = preset
     return singles, {name: _portfolio(p, d, singles) for name, (p, d) in races.items()}
 
 

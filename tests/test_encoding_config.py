@@ -91,3 +91,14 @@ def test_a_bad_portfolio_file_is_an_input_error(tmp_path: Path, text: str, messa
 
 def test_the_shipped_race_runs_two_shipped_presets() -> None:
     assert member_names("race") == ["agenda-widen", "agenda-seed-yices"]
+
+
+def test_a_preset_file_changed_on_disk_is_read_again(tmp_path: Path) -> None:
+    # the registries are read once per state of the directory's files, not once per run
+    path = tmp_path / "fast.toml"
+    path.write_text("random_seed = 1\n")
+    assert presets(tmp_path)["fast"].random_seed == 1
+    path.write_text("random_seed = 22\n")
+    assert presets(tmp_path)["fast"].random_seed == 22
+    (tmp_path / "pair.toml").write_text('portfolio = ["fast"]\n')
+    assert member_names("pair", tmp_path) == ["fast"]
