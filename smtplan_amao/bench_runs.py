@@ -88,13 +88,13 @@ def check_planner(spec: PlannerSpec) -> str | None:
             return str(exc)
         return None if shutil.which("java") else "ENHSP needs Java (no java on PATH)"
     if spec.kind == "smtplan":
-        from .backend_registry import BACKENDS
+        from .backend_registry import check_backend
         from .encoding_config import member_names
         from .errors import InputError
 
-        if spec.backend and spec.backend not in BACKENDS:
-            return f"unknown backend {spec.backend!r} (one of {', '.join(sorted(BACKENDS))})"
-        try:
+        try:  # the planner's own checks, their message reported instead of raised
+            if spec.backend:
+                check_backend(spec.backend)
             member_names(spec.config)
         except InputError as exc:
             return str(exc)
