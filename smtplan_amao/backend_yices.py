@@ -30,8 +30,8 @@ from typing import Any
 import z3
 
 from .backend_z3 import Z3Backend
-from .errors import InputError, SmtplanError
-from .lifetime import die_with_parent
+from .errors import InputError, OutOfTime, SmtplanError
+from .lifetime import cpu_left, solver_child
 from .sexp import SAtom, SExpr, parse_sexprs
 
 Term = Any
@@ -140,6 +140,9 @@ class YicesBackend(Z3Backend):
             self.sent.append(self._batch(self.pending))
             self.pending = []
         self.logic = self._wanted_logic()
+        budget = cpu_left()  # the process's CPU limit covers its solver processes too
+        if budget is not None and budget < 1:
+            raise OutOfTime("CPU time limit reached (the planner's and its Yices processes')")
         with self._error_file() as errors:
             self.proc = subprocess.Popen(
                 [self.binary],
@@ -148,7 +151,7 @@ class YicesBackend(Z3Backend):
                 stderr=errors,
                 text=True,
                 bufsize=1 << 20,
-                preexec_fn=die_with_parent,
+                preexec_fn=solver_child(budget),
             )
         head = "(set-option :print-success false)\n(set-option :produce-models true)\n"
         self._write(f"{head}(set-logic {self.logic})\n" + "".join(self.sent))
@@ -221,6 +224,9 @@ class YicesBackend(Z3Backend):
             self._stop()
             if expired.is_set():
                 return ""
+            left = cpu_left()  # the solver's CPU time counted now that it is reaped
+            if left is not None and left < 1:  # (Yices ends by itself on SIGXCPU, code 21)
+                raise OutOfTime("CPU time limit reached in yices-smt2")
             said = self.errors.read_text(errors="replace").strip() if self.errors else ""
             return f"yices-smt2 ended ({proc.returncode}): {said[-200:] or 'no message'}"
         if line.startswith("(error"):

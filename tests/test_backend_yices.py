@@ -150,3 +150,49 @@ def test_the_solver_dies_with_a_planner_killed_outright() -> None:
         time.sleep(0.05)
     os.kill(pid, signal.SIGKILL)
     pytest.fail("yices-smt2 outlived the process that started it")
+
+
+def _under_cpu_limit(seconds: int, spend: float, found) -> None:
+    """In a fresh process with a CPU limit of ``seconds``: ``spend`` seconds of CPU
+    first, then a long check; what ends it, with the solver's CPU limit, put on ``found``."""
+    import resource
+    import time
+
+    from smtplan_amao.errors import OutOfTime
+
+    resource.setrlimit(resource.RLIMIT_CPU, (seconds, seconds + 5))
+    while time.process_time() < spend:
+        pass
+    b = YicesBackend()
+    _pigeons(b, 14, 13)
+    limits: list[str] = []
+    real_start = b._start
+
+    def start() -> None:  # the solver's own limit, read while it runs
+        real_start()
+        text = Path(f"/proc/{b.proc.pid}/limits").read_text()
+        limits.extend(line.split()[3] for line in text.splitlines() if "cpu time" in line)
+
+    b._start = start
+    try:
+        found.put(("answer", b.check([], None), limits))
+    except OutOfTime as exc:
+        found.put(("out of time", str(exc), limits))
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="/proc and RLIMIT_CPU")
+@pytest.mark.parametrize(("spend", "limit"), [(0.0, 4), (2.0, 2), (3.5, None)])
+def test_a_solver_process_gets_only_what_is_left_of_the_cpu_limit(spend, limit) -> None:
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    found = context.Queue()
+    member = context.Process(target=_under_cpu_limit, args=(4, spend, found))
+    member.start()
+    kind, what, limits = found.get(timeout=60)
+    member.join()
+    assert kind == "out of time", what  # the pigeons outlast 4 s; the planner is not killed
+    if limit is not None:  # the solver ran, with the 4 s less what the process had used
+        assert "yices-smt2" in what and limits and int(limits[0]) <= limit
+    else:  # 3.5 of the 4 s spent: no solver started
+        assert "planner" in what and not limits
