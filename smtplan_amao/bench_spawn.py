@@ -12,7 +12,9 @@ no ``preexec_fn`` runs in a threaded parent (Dask workers are threads):
   (a planner that sleeps or waits uses no CPU time).
 
 CPU time and peak memory come from ``os.wait4`` (the process and the descendants it
-waited for), the peak also from the watchdog's samples of the whole tree.
+waited for) and from the watchdog's samples of the whole tree, whichever is larger: a
+planner killed at the wall-clock limit has not waited for its portfolio's members, whose
+CPU time only the samples saw (up to the last one, at most 0.2 s before).
 """
 
 from __future__ import annotations
@@ -88,13 +90,15 @@ def spawn(cmd: list[str], limits: Limits, workdir: Path, address_space: bool = T
             return Finished(None, 0.0, 0.0, 0.0, False, False, "", str(exc))
         status, usage, watched = _watch(proc.pid, limits, start)
         proc.returncode = os.waitstatus_to_exitcode(status)  # Popen must not wait again
-    cpu = usage.ru_utime + usage.ru_stime
+    waited = usage.ru_utime + usage.ru_stime
     code = proc.returncode
-    over_cpu = cpu >= limits.cpu_s * 0.99 or code in (-signal.SIGXCPU,)
+    # the limit binds each process (a portfolio's members each have all of it): the
+    # planner's own time decides whether it ran out, the tree's is what it used
+    over_cpu = waited >= limits.cpu_s * 0.99 or code in (-signal.SIGXCPU,)
     return Finished(
         code,
         time.monotonic() - start,
-        cpu,
+        max(waited, watched.tree_cpu_s),
         max(usage.ru_maxrss / 1024, watched.peak_mb),
         watched.wall_killed or (over_cpu and code != 0),
         watched.memory_killed,
@@ -106,6 +110,7 @@ def spawn(cmd: list[str], limits: Limits, workdir: Path, address_space: bool = T
 @dataclass
 class _Watched:
     peak_mb: float = 0.0
+    tree_cpu_s: float = 0.0  # the process tree's CPU time at the last sample
     wall_killed: bool = False
     memory_killed: bool = False
 
@@ -118,8 +123,9 @@ def _watch(pid: int, limits: Limits, start: float) -> tuple[int, resource.struct
             done, status, usage = os.wait4(pid, os.WNOHANG)
             if done:
                 return status, usage, watched
-            rss = tree_rss_mb(pid)
+            rss, cpu = tree_usage(pid)
             watched.peak_mb = max(watched.peak_mb, rss)
+            watched.tree_cpu_s = max(watched.tree_cpu_s, cpu)
             if rss > limits.memory_mb:
                 watched.memory_killed = True
             elif time.monotonic() - start > limits.wall():
@@ -159,17 +165,33 @@ def _exit_signal(pid: int) -> Callable[[float | None], None]:
     return wait
 
 
-def tree_rss_mb(pid: int) -> float:
-    """Resident memory of ``pid`` and all its descendants, in MB (0 if gone)."""
-    total, todo, seen = 0, [pid], set()
+def tree_usage(pid: int) -> tuple[float, float]:
+    """Resident memory (MB) and CPU time (s) of ``pid`` and all its descendants (0 if
+    gone): each process's own time and that of the children it has reaped, so every
+    process, alive or reaped by one that is, is counted once."""
+    rss_kb, ticks, todo, seen = 0, 0, [pid], set()
     while todo:
         p = todo.pop()
         if p in seen:
             continue
         seen.add(p)
-        total += _rss_kb(p)
+        rss_kb += _rss_kb(p)
+        ticks += _cpu_ticks(p)
         todo += _children(p)
-    return total / 1024
+    return rss_kb / 1024, ticks / _TICKS
+
+
+_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+
+def _cpu_ticks(pid: int) -> int:
+    """utime + stime + cutime + cstime of ``pid`` (``/proc/PID/stat``), 0 if gone."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+        fields = text[text.rindex(")") + 2 :].split()  # after the name, which may hold spaces
+        return sum(int(v) for v in fields[11:15])
+    except (OSError, ValueError):
+        return 0
 
 
 def _rss_kb(pid: int) -> int:

@@ -488,3 +488,15 @@ def test_the_watchdog_wakes_when_the_planner_exits() -> None:
     proc.wait()
     wait(None)
     wait(None)  # released once, then a no-op
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="/proc")
+def test_a_planner_killed_at_the_wall_limit_is_charged_its_childrens_cpu(tmp_path: Path) -> None:
+    """A portfolio's members are not waited for when the bench kills the planner: their
+    CPU time comes from the watchdog's samples of the tree, not from ``wait4``."""
+    from smtplan_amao.bench_spawn import spawn
+
+    burn = "import os, time\nif os.fork() == 0:\n    while True: pass\ntime.sleep(100)\n"
+    done = spawn([sys.executable, "-c", burn], Limits(cpu_s=60, wall_s=2.5), tmp_path)
+    assert done.out_of_time and done.returncode == -9
+    assert 1.0 <= done.cpu_s <= 3.0  # the child's ~2 s at one core; the parent slept
