@@ -24,6 +24,7 @@ from .deepen import BoundRecord
 from .encode_flows import polynomial_part
 from .encoding_config import DEFAULT_PRESET, EncodingConfig, get_preset, portfolios, presets
 from .errors import InputError, OutOfTime
+from .lifetime import within_cpu_limit
 from .pipeline import load_task, timed
 from .plan import format_time, plan_to_json, write_val
 from .plan_durative import fold
@@ -276,7 +277,7 @@ def plan(ctx: click.Context, domain: str, problem: str, **opts: Any) -> None:
             config,
             opts["backend"],
             range(opts["bound_min"], opts["bound_max"] + 1, opts["step"]),
-            left,
+            within_cpu_limit(left),  # in the process that searches: a member's own limit
             emit,
             opts["optimize"],
             _progress(verbose, config.name if many else ""),

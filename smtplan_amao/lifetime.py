@@ -64,3 +64,18 @@ def solver_child(seconds: float | None) -> Callable[[], None]:
             resource.setrlimit(resource.RLIMIT_CPU, (min(soft, top), top))
 
     return setup
+
+
+CPU_MARGIN_S = 1.0  # kept back from a CPU limit for the plan's last validation and output
+
+
+def within_cpu_limit(seconds: float | None) -> float | None:
+    """A search's time: ``seconds`` of wall clock (None: no limit), cut to the CPU time
+    this process has left (less :data:`CPU_MARGIN_S`) under a CPU limit. Killed by
+    SIGXCPU, a planner reports nothing; told, a goal agenda shares the time among its
+    searches, widens its bounds within it, and ends out of time with its own exit code."""
+    cpu = cpu_left()
+    if cpu is None:
+        return seconds
+    cpu = max(0.001, cpu - CPU_MARGIN_S)
+    return cpu if seconds is None else min(seconds, cpu)

@@ -293,8 +293,10 @@ def test_ablation_describes_presets_as_the_study_recorded_them() -> None:
 
 def test_smtplan_is_stopped_by_the_cpu_limit_not_a_shorter_wall_deadline() -> None:
     """Our planner gets the study's wall limit as its own deadline, so on a busy machine
-    it is the CPU limit that ends it, as it ends every other planner."""
+    it is the CPU limit that ends it, as it ends every other planner (the planner ends
+    its search just before, ``lifetime.CPU_MARGIN_S``, with the out-of-time exit)."""
     from smtplan_amao.bench_study import Problem
+    from smtplan_amao.lifetime import CPU_MARGIN_S
 
     root = Path(__file__).resolve().parent.parent
     problem = Problem(
@@ -305,7 +307,7 @@ def test_smtplan_is_stopped_by_the_cpu_limit_not_a_shorter_wall_deadline() -> No
     )
     record = execute("smtplan:default", problem, Limits(3, 2048, wall_s=60), use_val=False)
     assert record["status"] == "timeout", record["reason"]
-    assert 2.5 <= record["cpu_s"] < 10
+    assert 3 - CPU_MARGIN_S - 0.5 <= record["cpu_s"] < 10  # not the wall's 60 s
     # the bounds finished before the limit ended the run are kept (read from -v)
     assert record["bounds"] and record["bounds"][0]["bound"] == 0
 

@@ -242,3 +242,25 @@ def test_the_race_prints_each_member_s_progress() -> None:
     assert done.returncode == ExitCode.OK
     assert "[agenda-widen] search 1, bound 0:" in done.stderr
     assert "portfolio: " in done.stderr and " answered" in done.stderr
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="RLIMIT_CPU's SIGXCPU")
+@pytest.mark.parametrize("encoding", ["agenda-widen", "race"])
+def test_a_cpu_limit_is_the_searchs_time_limit(encoding: str) -> None:
+    """Under ``ulimit -t`` (a benchmark's CPU limit) the planner shares out the CPU time
+    it has and ends with the out-of-time exit, instead of being killed by SIGXCPU."""
+    import resource
+
+    root = Path(__file__).resolve().parent.parent
+    hard = [  # unsolved by the race in 300 s: no plan within a few seconds
+        str(root / "domains" / "mcua-original.pddl"),
+        str(root / "instances" / "problems" / "original" / "mcua-0.1" / "n12-t1.pddl"),
+    ]
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_CPU, (6, 20))
+
+    cmd = [sys.executable, "-m", "smtplan_amao.cli", "plan", *hard, "--encoding", encoding]
+    done = subprocess.run(cmd, capture_output=True, text=True, preexec_fn=limit, timeout=60)
+    assert done.returncode == ExitCode.OUT_OF_TIME, done.stderr[-500:]
+    assert "out of time" in done.stdout + done.stderr
