@@ -31,7 +31,7 @@ import z3
 
 from .backend_z3 import Z3Backend
 from .errors import InputError, OutOfTime, SmtplanError
-from .lifetime import cpu_left, solver_child
+from .lifetime import LEAST_SOLVER_S, cpu_left, solver_child
 from .sexp import SAtom, SExpr, parse_sexprs
 
 Term = Any
@@ -141,7 +141,7 @@ class YicesBackend(Z3Backend):
             self.pending = []
         self.logic = self._wanted_logic()
         budget = cpu_left()  # the process's CPU limit covers its solver processes too
-        if budget is not None and budget < 1:
+        if budget is not None and budget < LEAST_SOLVER_S:
             raise OutOfTime("CPU time limit reached (the planner's and its Yices processes')")
         with self._error_file() as errors:
             self.proc = subprocess.Popen(
@@ -225,7 +225,7 @@ class YicesBackend(Z3Backend):
             if expired.is_set():
                 return ""
             left = cpu_left()  # the solver's CPU time counted now that it is reaped
-            if left is not None and left < 1:  # (Yices ends by itself on SIGXCPU, code 21)
+            if left is not None and left < LEAST_SOLVER_S:  # (on SIGXCPU Yices exits 21)
                 raise OutOfTime("CPU time limit reached in yices-smt2")
             said = self.errors.read_text(errors="replace").strip() if self.errors else ""
             return f"yices-smt2 ended ({proc.returncode}): {said[-200:] or 'no message'}"

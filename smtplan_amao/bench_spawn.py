@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 MEMORY_MARKERS = ("MemoryError", "OutOfMemoryError", "std::bad_alloc", "out of memory")
+_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100  # of /proc/PID/stat
 
 
 @dataclass(frozen=True)
@@ -179,9 +180,6 @@ def tree_usage(pid: int) -> tuple[float, float]:
         ticks += _cpu_ticks(p)
         todo += _children(p)
     return rss_kb / 1024, ticks / _TICKS
-
-
-_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
 
 
 def _cpu_ticks(pid: int) -> int:

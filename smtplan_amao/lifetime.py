@@ -22,6 +22,7 @@ import sys
 from collections.abc import Callable
 
 PR_SET_PDEATHSIG = 1
+LEAST_SOLVER_S = 1  # CPU seconds below which no solver process is worth starting
 
 
 def die_with_parent(parent: int | None = None) -> None:
@@ -58,7 +59,7 @@ def solver_child(seconds: float | None) -> Callable[[], None]:
     def setup() -> None:
         die_with_parent()
         if seconds is not None:
-            soft = max(1, math.ceil(seconds))
+            soft = max(LEAST_SOLVER_S, math.ceil(seconds))
             _, hard = resource.getrlimit(resource.RLIMIT_CPU)
             top = soft + 2 if hard == resource.RLIM_INFINITY else min(hard, soft + 2)
             resource.setrlimit(resource.RLIMIT_CPU, (min(soft, top), top))
