@@ -42,6 +42,7 @@ from fractions import Fraction
 from typing import Any
 
 from . import ir
+from .agenda_hold import held_task
 from .encode_cone import cond_vars, writes
 from .encode_wait import empty_run, waiting_points
 from .evaluate import State, UndefinedFluent, holds
@@ -131,6 +132,7 @@ def run_agenda(
     stage: Stage,
     time_left: Callable[[], float | None],
     tops: Sequence[int | None] = (None,),
+    hold: bool = False,
 ) -> tuple[list, Plan | None]:
     """The stages' outcomes (each with its own plan and report), the last one reaching
     the whole goal, and their plans joined in time; ([], None) when the agenda fails
@@ -139,7 +141,8 @@ def run_agenda(
     all as there are groups): from the state they leave it may be near (a link whose
     goal needs its neighbours' rotations first). When the last group fails, the agenda
     starts again with it first (at most :data:`RESTARTS` times); all of it once per top
-    bound of ``tops`` (None: the stage's own) while each fails."""
+    bound of ``tops`` (None: the stage's own) while each fails. With ``hold``, each
+    search lacks the actions that would move the goals reached (:mod:`agenda_hold`)."""
     groups = goal_groups(task)
     if len(groups) < 2:
         return [], None
@@ -149,7 +152,9 @@ def run_agenda(
         order = groups
         for restart in range(RESTARTS + 1):
             again = restart < RESTARTS
-            done, plan, failed = _run_order(task, order, stage, starts, time_left, again, top)
+            done, plan, failed = _run_order(
+                task, order, stage, starts, time_left, (again, hold), top
+            )
             if plan is not None or failed is None:
                 return done, plan
             if failed == order[0]:
@@ -164,11 +169,13 @@ def _run_order(
     stage: Stage,
     starts_of: dict[tuple, _Starts],
     time_left: Callable[[], float | None],
-    again: bool,
+    switches: tuple[bool, bool],
     top: int | None,
 ) -> tuple[list, Plan | None, Group | None]:
     """One pass of the agenda in this order: (outcomes, plan, None) when it reaches the
-    goal, else ([], None, the last group that failed, or None if another cause)."""
+    goal, else ([], None, the last group that failed, or None if another cause).
+    ``switches``: whether a restart may follow, whether searches hold the goals reached."""
+    again, hold = switches
     plan, offset = Plan([], None, "<agenda>"), Fraction(0)
     true, values = task.init_true, dict(task.init_values)
     done: list = []
@@ -186,6 +193,8 @@ def _run_order(
             break
         goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
+        if hold:
+            part = held_task(part, [c for g in reached for c in g], todo[0])
         # a search with groups after it must end where one can start
         starts = starts_of.setdefault(_search_key(part), _Starts(part))
         accept = starts.accept if len(todo) > 1 else None

@@ -32,7 +32,7 @@ def fold_constants(task: ir.Task) -> ir.Task:
         found = _unchanging(task)
         if not found:
             return task
-        task = _fold(task, found)
+        task = fold_task(task, found)
 
 
 def _unchanging(task: ir.Task) -> dict[str, Fraction]:
@@ -62,9 +62,14 @@ def _numeric(effects: tuple[ir.Effect, ...]) -> list[ir.NumericEffect]:
     return out
 
 
-def _fold(task: ir.Task, found: dict[str, Fraction]) -> ir.Task:
+def fold_task(
+    task: ir.Task, found: dict[str, Fraction], atoms: dict[str, bool] | None = None
+) -> ir.Task:
+    """``task`` with the fluents of ``found`` (and the atoms of ``atoms``) replaced by
+    their values: decided conditions folded, operators that cannot run dropped."""
     values = {f: Poly.const(v) for f, v in found.items()}
-    ops = [op for op in (_fold_op(op, values) for op in _ops(task)) if op is not None]
+    atoms = atoms or {}
+    ops = [op for op in (_fold_op(op, values, atoms) for op in _ops(task)) if op is not None]
     metric = task.metric
     if metric is not None and metric.expr is not None:
         try:
@@ -79,7 +84,7 @@ def _fold(task: ir.Task, found: dict[str, Fraction]) -> ir.Task:
         actions=tuple(o for o in ops if isinstance(o, ir.GroundAction)),
         processes=tuple(o for o in ops if isinstance(o, ir.GroundProcess)),
         events=tuple(o for o in ops if isinstance(o, ir.GroundEvent)),
-        goal=fold_condition(task.goal, values),
+        goal=fold_condition(task.goal, values, atoms),
         metric=metric,
     )
 
@@ -88,11 +93,11 @@ def _ops(task: ir.Task) -> list[Op]:
     return [*task.actions, *task.processes, *task.events]
 
 
-def _fold_op(op: Op, values: Values) -> Op | None:
-    pre = fold_condition(op.precondition, values)
+def _fold_op(op: Op, values: Values, atoms: dict[str, bool]) -> Op | None:
+    pre = fold_condition(op.precondition, values, atoms)
     if pre == ir.FALSE:
         return None  # checked first: a divisor that is 0 makes the guard false
-    effects = _fold_effects(op.effects, values)
+    effects = _fold_effects(op.effects, values, atoms)
     if not isinstance(op, ir.GroundProcess):
         return replace(op, precondition=pre, effects=effects)
     rates = tuple(
@@ -105,26 +110,31 @@ def _fold_op(op: Op, values: Values) -> Op | None:
     return replace(op, precondition=pre, rates=rates, effects=effects)
 
 
-def _fold_effects(effects: tuple[ir.Effect, ...], values: Values) -> tuple[ir.Effect, ...]:
+def _fold_effects(
+    effects: tuple[ir.Effect, ...], values: Values, atoms: dict[str, bool]
+) -> tuple[ir.Effect, ...]:
     out: list[ir.Effect] = []
     for e in effects:
         if isinstance(e, ir.NumericEffect):
             if e.fluent not in values:  # a write to a folded fluent changes nothing
                 out.append(replace(e, expr=_poly(e.expr, values)))
         elif isinstance(e, ir.ConditionalEffect):
-            cond = fold_condition(e.condition, values)
-            inner = () if cond == ir.FALSE else _fold_effects(e.effects, values)
+            cond = fold_condition(e.condition, values, atoms)
+            inner = () if cond == ir.FALSE else _fold_effects(e.effects, values, atoms)
             if cond == ir.TRUE:
                 out.extend(inner)
             elif inner:
                 out.append(ir.ConditionalEffect(cond, inner))
-        else:
+        elif e.atom not in atoms:  # (a folded atom is only ever written its own value)
             out.append(e)
     return tuple(out)
 
 
-def fold_condition(c: ir.Condition, values: Values) -> ir.Condition:
-    """``c`` with the fluents of ``values`` replaced and the decided comparisons folded."""
+def fold_condition(
+    c: ir.Condition, values: Values, atoms: dict[str, bool] | None = None
+) -> ir.Condition:
+    """``c`` with the fluents of ``values`` (and the atoms of ``atoms``) replaced and
+    the decided comparisons folded."""
 
     def rewrite(cmp: ir.Compare) -> ir.Condition:
         if not cmp.expr.variables() & values.keys():
@@ -137,7 +147,9 @@ def fold_condition(c: ir.Condition, values: Values) -> ir.Condition:
             return ir.Compare(cmp.op, expr)
         return ir.Truth(compare_holds(cmp.op, exact_sign(expr.constant_value())))
 
-    return map_compares(c, rewrite)
+    if not atoms:
+        return map_compares(c, rewrite)
+    return map_compares(c, rewrite, lambda a: ir.Truth(atoms[a.name]) if a.name in atoms else a)
 
 
 def _poly(p: Poly, values: Values) -> Poly:

@@ -32,6 +32,7 @@ from .encode_zero import ZeroCrossing
 from .encoding_config import EncodingConfig
 from .evaluate import State, compares_in
 from .simplify import conjuncts
+from .still import fold_still
 from .trace import ValidationReport
 
 Term = Any
@@ -48,9 +49,11 @@ class HappeningEncoder:
         empty: ValidationReport | None = None,
     ) -> None:
         self.original = task  # ``also``: fluents to keep beyond the goal's cone (a metric)
-        self.task = cone_of_influence(task, also) if config.cone_of_influence else task
+        self.task = fold_still(task) if config.fold_still else task
+        if config.cone_of_influence:
+            self.task = cone_of_influence(self.task, also)
         self.config, self.b = config, backend
-        self.conds = Conditions(backend, dict(task.static_values))
+        self.conds = Conditions(backend, dict(self.task.static_values))
         # processes whose flow has no polynomial closed form: forced inactive everywhere
         self.frozen: frozenset[str] = frozenset()
         if config.non_polynomial == "inactive":

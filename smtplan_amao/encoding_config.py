@@ -35,6 +35,7 @@ class EncodingConfig:
     zero_crossing: str = "guarded"  # "guarded": only when the condition's atoms hold; "all"
     incremental: bool = True  # one solver for all bounds (else a fresh one per bound)
     cone_of_influence: bool = True  # drop fluents and operators that cannot reach the goal
+    fold_still: bool = True  # fold what keeps its initial value in every run (still.py)
     merge_processes: bool = True  # one activity per precondition (processes merged)
     slot_symmetry: bool = True  # slot k+1 used only if slot k is used
     solver_preprocess: bool = True  # z3: simplify, propagate values, eliminate definitions
@@ -60,6 +61,7 @@ class EncodingConfig:
     agenda_trim_s: float = 0.0  # ... each plan trimmed for at most this long (0: not at all)
     agenda_rational_ends: bool = True  # ... each but the last ending where the next can start
     agenda_race_seed: int = 0  # ... each raced against itself with this z3 seed (0: not)
+    agenda_hold: bool = False  # ... each without the actions that would move the goals reached
     lookahead: int = 0  # satisficing: also check this many bounds above the lowest open one
     lookahead_base_s: float = 1.0  # ... in time slices of this length, doubled every round
     bound_stride: int = 1  # check every stride-th bound of the search (a portfolio's share)

@@ -160,7 +160,7 @@ def _plan_agenda(
 
         return race_search(each, search.backend, one)
 
-    stages, plan = run_agenda(task, stage, lambda: _time_left(deadline), tops)
+    stages, plan = run_agenda(task, stage, lambda: _time_left(deadline), tops, config.agenda_hold)
     if plan is None or (report := validate(task, plan)).failure is not None:
         return None
     out = Outcome("plan", sum(s.bound or 0 for s in stages), plan, report)

@@ -93,14 +93,21 @@ def divisors_defined(exprs: Iterable[Poly]) -> list[ir.Condition]:
     return out
 
 
-def map_compares(c: ir.Condition, rewrite: Callable[[ir.Compare], ir.Condition]) -> ir.Condition:
-    """``c`` with every comparison rewritten, the connectives simplified again."""
+def map_compares(
+    c: ir.Condition,
+    rewrite: Callable[[ir.Compare], ir.Condition],
+    atom: Callable[[ir.Atom], ir.Condition] | None = None,
+) -> ir.Condition:
+    """``c`` with every comparison rewritten (and every atom, by ``atom``), the
+    connectives simplified again."""
     if isinstance(c, ir.Compare):
         return rewrite(c)
+    if isinstance(c, ir.Atom):
+        return c if atom is None else atom(c)
     if isinstance(c, ir.Not):
-        return negate(map_compares(c.item, rewrite))
+        return negate(map_compares(c.item, rewrite, atom))
     if isinstance(c, ir.And):
-        return conj(map_compares(i, rewrite) for i in c.items)
+        return conj(map_compares(i, rewrite, atom) for i in c.items)
     if isinstance(c, ir.Or):
-        return disj(map_compares(i, rewrite) for i in c.items)
+        return disj(map_compares(i, rewrite, atom) for i in c.items)
     return c

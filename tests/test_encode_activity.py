@@ -23,13 +23,26 @@ from .conftest import FIXTURES
 ACTIVITY = FIXTURES / "activity"
 
 
+# the idle world's x can never rise (both processes need it above 0): the still pass
+# (``fold_still``) decides that before any formula, so the tests of what the encoding
+# makes of the pair do without it
+LOOSE = EncodingConfig(fold_still=False)
+
+
 def task_of(problem: str):
     return load_task(ACTIVITY / "mutual-domain.pddl", ACTIVITY / f"{problem}-problem.pddl")
 
 
 def test_without_rounds_a_self_sustaining_activation_reaches_the_validator() -> None:
     with pytest.raises(RejectedModel, match="goal does not hold"):
-        plan_task(task_of("idle"), EncodingConfig(activity_rounds=0), bounds=range(0, 4))
+        plan_task(
+            task_of("idle"), EncodingConfig(activity_rounds=0, fold_still=False), bounds=range(0, 4)
+        )
+
+
+def test_the_still_pass_finds_no_plan_without_a_model_to_reject() -> None:
+    outcome = plan_task(task_of("idle"), EncodingConfig(), bounds=range(0, 4))
+    assert outcome.status == "no-plan-in-bound" and outcome.rejected == []
 
 
 def test_with_equal_preconditions_the_pair_is_one_process_that_cannot_carry_itself() -> None:
@@ -73,7 +86,7 @@ def test_the_rounds_can_be_added_in_place_to_an_incremental_solver() -> None:
     from smtplan_amao.encode_activity import settle_from_exact
     from smtplan_amao.encode_happening import HappeningEncoder
 
-    enc = HappeningEncoder(task_of("idle"), EncodingConfig(), make_backend("z3"))
+    enc = HappeningEncoder(task_of("idle"), LOOSE, make_backend("z3"))
     for _ in range(3):
         enc.extend()
     assert enc.b.check([enc.end_literal(2)], None) == "sat"  # x rises by itself
@@ -87,9 +100,9 @@ def test_by_default_a_rejected_model_switches_the_rounds_on() -> None:
     """After the first rejection no self-sustaining model is left; without the switch
     each one is excluded by its actions alone and the next bound offers another."""
     with pytest.raises(RejectedModel) as once:
-        plan_task(task_of("idle"), EncodingConfig(), bounds=range(4))
+        plan_task(task_of("idle"), LOOSE, bounds=range(4))
     with pytest.raises(RejectedModel) as again:
-        plan_task(task_of("idle"), EncodingConfig(rounds_on_rejection=0), bounds=range(4))
+        plan_task(task_of("idle"), replace(LOOSE, rounds_on_rejection=0), bounds=range(4))
     assert len(once.value.rejected) == 1 < len(again.value.rejected)
     task = task_of("kick")
     outcome = plan_task(task, EncodingConfig(), bounds=range(4))
