@@ -9,6 +9,7 @@ outer timer (the ``--time-limit`` alarm of ``plan``) back what is left of it.
 
 from __future__ import annotations
 
+import ctypes
 import signal
 import threading
 import time
@@ -37,7 +38,10 @@ def timebox(
     if seconds <= 0:
         raise expired()
 
+    fired: list[bool] = []
+
     def expire(signum: int, frame: Any) -> None:
+        fired.append(True)
         raise expired()
 
     began = time.monotonic()
@@ -50,6 +54,10 @@ def timebox(
         previous = None
     try:
         yield
+    except ctypes.ArgumentError as exc:  # raised while ctypes converted an argument (a
+        if not fired:  # z3 call): it wraps the exception, which is ours
+            raise
+        raise expired() from exc
     finally:
         if previous is not None:
             signal.setitimer(signal.ITIMER_REAL, 0)

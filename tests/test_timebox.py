@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import ctypes
 import signal
 import time
 
@@ -99,3 +100,29 @@ def test_an_outer_box_still_repeats_after_an_inner_one() -> None:
         while time.monotonic() < began + 3:
             time.sleep(0.01)
     assert time.monotonic() - began < 3
+
+
+class _SlowInt:
+    """A ctypes argument whose conversion outlasts the box (a z3 call's arguments are
+    converted in Python): the expiry is raised inside the conversion."""
+
+    @classmethod
+    def from_param(cls, obj: object) -> ctypes.c_int:
+        time.sleep(1.0)
+        return ctypes.c_int(0)
+
+
+def test_an_expiry_that_ctypes_wraps_is_raised_as_itself() -> None:
+    labs = ctypes.CDLL(None).labs
+    labs.argtypes = [_SlowInt]
+    with pytest.raises(_Outer):  # (an ArgumentError without the unwrapping)
+        with timebox(0.05, _Outer):
+            labs(_SlowInt())
+
+
+def test_a_ctypes_error_of_its_own_passes_through() -> None:
+    labs = ctypes.CDLL(None).labs
+    labs.argtypes = [ctypes.c_long]
+    with pytest.raises(ctypes.ArgumentError):
+        with timebox(5.0):
+            labs("not a number")
