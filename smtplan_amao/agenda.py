@@ -42,7 +42,7 @@ from fractions import Fraction
 from typing import Any
 
 from . import ir
-from .agenda_hold import held_task
+from .agenda_hold import HeldParts
 from .encode_cone import cond_vars, writes
 from .encode_wait import empty_run, waiting_points
 from .evaluate import State, UndefinedFluent, holds
@@ -148,12 +148,13 @@ def run_agenda(
         return [], None
     stage = _Remembered(stage)  # a pass after a restart walks the same path at first
     starts: dict[tuple, _Starts] = {}  # ... and its plans' starts are found once
+    held = HeldParts() if hold else None  # ... and its searches' held actions
     for top in tops:  # (the searches that ended below it are given again from memory)
         order = groups
         for restart in range(RESTARTS + 1):
             again = restart < RESTARTS
             done, plan, failed = _run_order(
-                task, order, stage, starts, time_left, (again, hold), top
+                task, order, stage, starts, time_left, (again, held), top
             )
             if plan is not None or failed is None:
                 return done, plan
@@ -169,12 +170,12 @@ def _run_order(
     stage: Stage,
     starts_of: dict[tuple, _Starts],
     time_left: Callable[[], float | None],
-    switches: tuple[bool, bool],
+    switches: tuple[bool, HeldParts | None],
     top: int | None,
 ) -> tuple[list, Plan | None, Group | None]:
     """One pass of the agenda in this order: (outcomes, plan, None) when it reaches the
     goal, else ([], None, the last group that failed, or None if another cause).
-    ``switches``: whether a restart may follow, whether searches hold the goals reached."""
+    ``switches``: whether a restart may follow; what holds the goals reached, if any."""
     again, hold = switches
     plan, offset = Plan([], None, "<agenda>"), Fraction(0)
     true, values = task.init_true, dict(task.init_values)
@@ -193,8 +194,8 @@ def _run_order(
             break
         goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
-        if hold:
-            part = held_task(part, [c for g in reached for c in g], todo[0])
+        if hold is not None:
+            part = hold(part, _search_key(part), [c for g in reached for c in g], todo[0])
         # a search with groups after it must end where one can start
         starts = starts_of.setdefault(_search_key(part), _Starts(part))
         accept = starts.accept if len(todo) > 1 else None

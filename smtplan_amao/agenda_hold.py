@@ -30,6 +30,21 @@ Op = ir.GroundAction | ir.GroundProcess | ir.GroundEvent
 Literal = tuple[str, bool | None]  # an atom read true / false, or a fluent compared (None)
 
 
+class HeldParts:
+    """:func:`held_task` of each search of an agenda, found once (a pass after a
+    restart asks the same searches again), by the search's key (start and goal)."""
+
+    def __init__(self) -> None:
+        self.found: dict[tuple, ir.Task] = {}
+
+    def __call__(
+        self, part: ir.Task, key: tuple, reached: list[ir.Condition], group: Iterable[ir.Condition]
+    ) -> ir.Task:
+        if key not in self.found:
+            self.found[key] = held_task(part, reached, group)
+        return self.found[key]
+
+
 def held_task(
     part: ir.Task, reached: Iterable[ir.Condition], group: Iterable[ir.Condition]
 ) -> ir.Task:
