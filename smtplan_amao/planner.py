@@ -6,6 +6,7 @@ carries a status that maps one-to-one onto the documented exit codes.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -100,8 +101,8 @@ def _plan_search(
 
 
 class _SearchOverran(Exception):
-    """An agenda search's time box ran out (not :class:`Expired`, which the boxes of
-    the passes inside it catch as their own)."""
+    """An agenda search's time box, or a search's setup, ran out (not :class:`Expired`,
+    which the boxes of the passes inside it catch as their own)."""
 
 
 def _time_left(deadline: float | None) -> float | None:
@@ -140,6 +141,8 @@ def _plan_agenda(
 
         def one(seeded: EncodingConfig) -> Outcome:
             box = None if limit is None else limit * STAGE_GRACE + STAGE_GRACE_S
+            if deadline is not None:  # the grace ends at the run's deadline (under a CPU
+                box = min(box or math.inf, _time_left(deadline))  # limit: before SIGXCPU)
             try:
                 with timebox(box, _SearchOverran):
                     return plan_task(
@@ -207,7 +210,11 @@ def _plan_task(
     # ``auto`` never enlarges the search's formula: a metric outside the goal's cone of
     # influence is then left alone; ``metric`` keeps its fluents in the encoding
     also = metric_fluents(target) if search.optimize != "auto" else frozenset()
-    enc = _encoder(task, config, search, also)
+    try:  # the setup simulates the empty plan (waiting points): within the deadline too
+        enc = _encoder(task, config, search, also, seconds=_time_left(deadline))
+    except _SearchOverran:
+        setup = {"setup": time.perf_counter() - start}
+        return Outcome("out-of-time", reason="the time limit passed in the setup", timings=setup)
     if target is not None and not metric_fluents(target) <= set(enc.task.fluents):
         target = None
     out = Outcome("no-plan-in-bound", timings={"setup": time.perf_counter() - start})
@@ -277,11 +284,14 @@ def _encoder(
     also: frozenset[str],
     waits: list | None = None,
     empty: ValidationReport | None = None,
+    seconds: float | None = None,
 ) -> HappeningEncoder:
+    """The search's encoder, set up within ``seconds`` (else :class:`_SearchOverran`)."""
     backend = make_backend(search.backend, config.tactics, config.z3_options)
     if config.random_seed and backend.can_reseed:  # before any assertion: a fresh solver
         backend.reseed(config.random_seed)
-    return HappeningEncoder(task, config, backend, also, waits, empty)
+    with timebox(seconds, _SearchOverran):  # (not the solver's making: z3's context)
+        return HappeningEncoder(task, config, backend, also, waits, empty)
 
 
 def _settles_lazily(enc: HappeningEncoder) -> bool:

@@ -124,9 +124,13 @@ def test_time_limit_holds_outside_the_solver(
 
     monkeypatch.setattr(decode, "validate", never)
     start = time.monotonic()
-    code, out, err = run([*TANK, "--time-limit", "0.3"], capsys)
+    code, out, err = run([*TANK, "--encoding", "default", "--time-limit", "0.5"], capsys)
     assert code == ExitCode.OUT_OF_TIME and out == ""
     assert "outside the solver" in err and time.monotonic() - start < 10
+    # the race: its agendas' later searches see the deadline pass in their setup
+    start = time.monotonic()
+    code, out, err = run([*TANK, "--time-limit", "0.5"], capsys)
+    assert code == ExitCode.OUT_OF_TIME and out == "" and time.monotonic() - start < 10
 
 
 def test_input_errors(capsys: pytest.CaptureFixture[str]) -> None:
@@ -220,7 +224,7 @@ def test_without_an_encoding_the_race_plans(
     plan_file = tmp_path / "p.plan"
     code, out, _ = run([*MCU, "--format", "json", "--plan-file", str(plan_file)], capsys)
     data = json.loads(out)
-    assert code == ExitCode.OK and data["encoding"] in ("agenda-widen", "agenda-seed-yices")
+    assert code == ExitCode.OK and data["encoding"] in ("agenda-widen-hold", "agenda-seed-yices")
     assert validate(load_task(*MCU), read_plan(plan_file)).valid
 
 
@@ -240,7 +244,7 @@ def test_the_race_prints_each_member_s_progress() -> None:
     args = [sys.executable, "-m", "smtplan_amao.cli", "plan", *MCU, "-v"]
     done = subprocess.run(args, capture_output=True, text=True, timeout=120, check=False)
     assert done.returncode == ExitCode.OK
-    assert "[agenda-widen] search 1, bound 0:" in done.stderr
+    assert "[agenda-widen-hold] search 1, bound 0:" in done.stderr
     assert "portfolio: " in done.stderr and " answered" in done.stderr
 
 

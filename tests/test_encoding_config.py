@@ -90,7 +90,7 @@ def test_a_bad_portfolio_file_is_an_input_error(tmp_path: Path, text: str, messa
 
 
 def test_the_shipped_race_runs_two_shipped_presets() -> None:
-    assert member_names("race") == ["agenda-widen", "agenda-seed-yices"]
+    assert member_names("race") == ["agenda-widen-hold", "agenda-seed-yices"]
 
 
 def test_a_preset_file_changed_on_disk_is_read_again(tmp_path: Path) -> None:

@@ -106,8 +106,8 @@ def test_a_random_seed_reaches_the_solver_and_the_plan_still_validates(
     seeds: list[int] = []
     real = planner._encoder
 
-    def spy(task, config, search, also):
-        enc = real(task, config, search, also)
+    def spy(task, config, search, also, *rest, **named):
+        enc = real(task, config, search, also, *rest, **named)
         seeds.append(enc.b.seed)
         return enc
 
@@ -130,9 +130,9 @@ def _solvers(monkeypatch: pytest.MonkeyPatch) -> list[tuple[str, int]]:
     names: list[tuple[str, int]] = []
     real = planner._encoder
 
-    def spy(task, config, search, also, *rest):
+    def spy(task, config, search, also, *rest, **named):
         names.append((search.backend, config.actions_per_happening))
-        return real(task, config, search, also, *rest)
+        return real(task, config, search, also, *rest, **named)
 
     monkeypatch.setattr(planner, "_encoder", spy)
     return names

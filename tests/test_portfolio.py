@@ -171,10 +171,10 @@ def test_a_member_stopped_by_the_cpu_limit_is_out_of_time() -> None:
 
 
 def test_a_named_portfolio_on_too_few_cores_runs_its_first_members() -> None:
-    assert portfolio.members_for("race", 2) == (["agenda-widen", "agenda-seed-yices"], "")
+    assert portfolio.members_for("race", 2) == (["agenda-widen-hold", "agenda-seed-yices"], "")
     names, warning = portfolio.members_for("race", 1)
-    assert names == ["agenda-widen"]
-    assert "1 core(s): portfolio race runs agenda-widen of" in warning
+    assert names == ["agenda-widen-hold"]
+    assert "1 core(s): portfolio race runs agenda-widen-hold of" in warning
     # a list written out by hand is the caller's: check_size refuses it on one core
     assert portfolio.members_for("agenda-widen,agenda-seed", 1)[0] == [
         "agenda-widen",
