@@ -165,3 +165,26 @@ def test_the_callers_backend_wins_over_the_presets(monkeypatch: pytest.MonkeyPat
     out = planner.plan_task(_tank(), EncodingConfig(backend="pysmt"), bounds=range(0, 6))
     assert out.status == "plan" and out.report is not None and out.report.valid
     assert names and set(names) == {("pysmt", 2)}
+
+
+def test_an_agenda_search_s_grace_ends_at_the_run_s_deadline(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A search that overruns its share (here one that never returns) is stopped at the
+    run's deadline at the latest, not a grace after it (a CPU limit's SIGXCPU)."""
+    import time
+
+    from smtplan_amao.encoding_config import get_preset
+
+    def never(*args, **kwargs):
+        while True:
+            time.sleep(0.01)
+
+    monkeypatch.setattr(planner, "plan_task", never)  # each agenda search's own call
+    task = load_task(
+        ROOT / "domains/mcu-modified.pddl", ROOT / "instances/problems/modified/mcu-0.5/n03-t1.pddl"
+    )
+    search = planner.Search("z3", range(0, 7), None, False, None, False)
+    start = time.monotonic()
+    out = planner._plan_agenda(task, get_preset("agenda-widen"), search, time.time() + 1.0)
+    assert out is None and time.monotonic() - start < 1.8  # the grace: 1.25 x 1 s + 1 s
