@@ -194,10 +194,11 @@ def _run_order(
             break
         goal = ir.And(tuple(c for g in [*reached, todo[0]] for c in g))
         part = stage_task(task, true, values, goal)
+        key = _search_key(part)  # (holding leaves start and goal as they are)
         if hold is not None:
-            part = hold(part, _search_key(part), [c for g in reached for c in g], todo[0])
+            part = hold(part, key, [c for g in reached for c in g], todo[0])
         # a search with groups after it must end where one can start
-        starts = starts_of.setdefault(_search_key(part), _Starts(part))
+        starts = starts_of.setdefault(key, _Starts(part))
         accept = starts.accept if len(todo) > 1 else None
         out = stage(part, _share(left, len(todo) + (1 if again else 0)), accept, top)
         if out.status != "plan" or out.plan is None or out.report is None:

@@ -24,6 +24,7 @@ from dataclasses import replace
 from . import ir
 from .encode_cone import cond_vars, writes
 from .evaluate import State, UndefinedFluent, holds
+from .prune import flat_effects
 from .still import Reach
 
 Op = ir.GroundAction | ir.GroundProcess | ir.GroundEvent
@@ -110,7 +111,7 @@ def _stoppers(part: ir.Task, actions: set[ir.GroundAction]) -> set[ir.GroundActi
         if _true(a.precondition, state)
         and any(
             isinstance(e, ir.BoolEffect) and (e.atom, not e.value) in running
-            for e in _flat(a.effects)
+            for e in flat_effects(a.effects)
         )
     }
 
@@ -167,11 +168,8 @@ class _Index:
         todo: list[Op] = []
         for v in targets:
             todo += self.writers.get(v, [])
-            out |= {a for a in self.makers.get((v, None), []) if isinstance(a, ir.GroundAction)}
-            for value in (True, False):
-                out |= {
-                    a for a in self.makers.get((v, value), []) if isinstance(a, ir.GroundAction)
-                }
+            for lit in ((v, None), (v, True), (v, False)):  # the actions writing it
+                out |= {a for a in self.makers.get(lit, []) if isinstance(a, ir.GroundAction)}
         seen: set[Literal] = set()
         done: set[int] = set()
         while todo:
@@ -202,20 +200,13 @@ def _index(part: ir.Task) -> _Index:
 def _made(op: Op) -> list[Literal]:
     """The literals ``op`` may make: atoms with the value written, fluents written."""
     out: list[Literal] = []
-    for e in _flat(op.effects):
+    for e in flat_effects(op.effects):
         if isinstance(e, ir.BoolEffect):
             out.append((e.atom, e.value))
         elif isinstance(e, ir.NumericEffect):
             out.append((e.fluent, None))
     if isinstance(op, ir.GroundProcess):
         out += [(r.fluent, None) for r in op.rates]
-    return out
-
-
-def _flat(effects: tuple[ir.Effect, ...]) -> list[ir.Effect]:
-    out: list[ir.Effect] = []
-    for e in effects:
-        out += _flat(e.effects) if isinstance(e, ir.ConditionalEffect) else [e]
     return out
 
 

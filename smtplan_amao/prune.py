@@ -50,7 +50,7 @@ def _never_defined(ops: list[Op], candidates: set[str]) -> frozenset[str]:
             e.fluent
             for op in ops
             if fold(op.precondition, undefined) != ir.FALSE
-            for e in _flat(op.effects)
+            for e in flat_effects(op.effects)
             if isinstance(e, ir.NumericEffect) and e.op == "assign"
         }
         if not undefined & assigned:
@@ -62,7 +62,8 @@ def _simplify(op: Op, undefined: frozenset[str], ctx: Context) -> Op | None:
     pre = fold(op.precondition, undefined)
     if pre == ir.FALSE:
         return None
-    reads = {v for e in _flat(op.effects) if isinstance(e, ir.NumericEffect) for v in _read(e)}
+    numeric = [e for e in flat_effects(op.effects) if isinstance(e, ir.NumericEffect)]
+    reads = {v for e in numeric for v in _read(e)}
     if isinstance(op, ir.GroundAction) and reads & undefined:
         name = sorted(reads & undefined)[0]
         ctx.warn(
@@ -77,10 +78,11 @@ def _read(e: ir.NumericEffect) -> set[str]:
     return own | set(e.expr.variables())
 
 
-def _flat(effects: Iterable[ir.Effect]) -> Iterable[ir.BoolEffect | ir.NumericEffect]:
+def flat_effects(effects: Iterable[ir.Effect]) -> Iterable[ir.BoolEffect | ir.NumericEffect]:
+    """The effects, those under conditions included (their conditions not read)."""
     for e in effects:
         if isinstance(e, ir.ConditionalEffect):
-            yield from _flat(e.effects)
+            yield from flat_effects(e.effects)
         else:
             yield e
 
@@ -89,7 +91,7 @@ def _mentioned_fluents(ops: list[Op]) -> set[str]:
     fluents: set[str] = set()
     for op in ops:
         fluents |= _condition_fluents(op.precondition)
-        for e in _flat(op.effects):
+        for e in flat_effects(op.effects):
             if isinstance(e, ir.NumericEffect):
                 fluents |= _read(e) | {e.fluent}
         for r in getattr(op, "rates", ()):
